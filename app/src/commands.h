@@ -1,0 +1,10 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ge::app {
+
+/// Adds `gripper-eval sample` to the parser; the callback runs it.
+void AddSampleCommand(CLI::App* app);
+
+}  // namespace ge::app

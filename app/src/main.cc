@@ -1,0 +1,32 @@
+// gripper-eval: scores parallel-jaw finger designs for a part and a cell.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "ge/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"gripper-eval " GE_VERSION
+               ": scores parallel-jaw finger designs with statistical gripper quality "
+               "metrics from sampled, planned and simulated grasps"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", GE_VERSION);
+  ge::app::AddSampleCommand(&app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // a usage error is bad input too
+  } catch (const ge::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

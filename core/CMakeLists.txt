@@ -1,0 +1,34 @@
+add_library(ge_core
+  src/error.cc
+  src/geometry.cc
+  src/grasp.cc
+  src/random.cc
+  src/parallel.cc
+  src/jaw_mesh.cc
+  src/gripper.cc
+  src/mesh.cc
+  src/mesh_io.cc
+  src/mass_properties.cc
+  src/yaml_input.cc
+  src/object_model.cc
+  src/gripper_file.cc
+  src/task_spec.cc)
+add_library(ge::core ALIAS ge_core)
+target_include_directories(ge_core PUBLIC include PRIVATE src)
+target_link_libraries(ge_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assimp Threads::Threads)
+
+ge_add_test(ge_core_test
+  test/error_test.cc
+  test/geometry_test.cc
+  test/random_test.cc
+  test/parallel_test.cc
+  test/jaw_mesh_test.cc
+  test/mesh_test.cc
+  test/mesh_io_test.cc
+  test/mass_properties_test.cc
+  test/object_model_test.cc
+  test/gripper_file_test.cc
+  test/task_spec_test.cc)
+if(GE_BUILD_TESTS)
+  target_link_libraries(ge_core_test PRIVATE ge::core)
+endif()

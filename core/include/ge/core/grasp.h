@@ -1,0 +1,51 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string_view>
+
+namespace ge {
+
+/// One grasp of the ideal (infinitely thin, never colliding) parallel gripper.
+/// Gripper frame G (see ge/core/gripper.h): origin at the TCP midway between the
+/// contacts, +y from contact 2 to contact 1 (the closing axis), +z the approach direction.
+struct GraspRecord {
+  std::int64_t id{0};    // the sampler draw that made it: stable for a seed
+  Eigen::Vector3d p_O1;  // contact on the +y jaw, object frame (m)
+  Eigen::Vector3d n_O1;  // outward surface normal there (unit)
+  Eigen::Vector3d p_O2;  // contact on the -y jaw (m)
+  Eigen::Vector3d n_O2;  // outward surface normal there (unit)
+  double width{0};       // |p_O1 - p_O2| (m)
+  Eigen::Isometry3d X_OG{Eigen::Isometry3d::Identity()};
+};
+
+/// How a simulated grasp ended (SPEC §2.5).
+enum class Outcome { kSuccess, kInterference, kFailure, kUnstable };
+
+/// Why, for every outcome other than success.
+enum class FailureReason {
+  kNone,            // success, or interference (the only failed criterion is i_max)
+  kMissed,          // the jaws closed without holding the object
+  kDropped,         // lost during the lift
+  kSlipped,         // still touched but moved more than the slip limit
+  kLowWrench,       // held, but epsilon below w_min
+  kFixedCollision,  // the gripper touched a fixed obstacle
+  kUnreachable,     // no approach path
+  kUnstable,        // the physics blew up (NaN, energy jump, deep penetration)
+};
+
+std::string_view ToString(Outcome outcome);
+std::string_view ToString(FailureReason reason);
+
+/// The verdict on one filtered target and the figures behind it.
+struct EpisodeRecord {
+  std::int64_t grasp_id{0};
+  Outcome outcome{Outcome::kFailure};
+  FailureReason reason{FailureReason::kMissed};
+  double epsilon{0};       // Ferrari-Canny quality of the final contacts
+  double interference{0};  // weighted pose change of the movable neighbours
+  double slip{0};          // object motion relative to the jaws during the lift (m)
+};
+
+}  // namespace ge

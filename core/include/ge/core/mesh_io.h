@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+
+#include "ge/core/error.h"
+#include "ge/core/mesh.h"
+
+namespace ge {
+
+struct MeshLoadOptions {
+  double scale{1.0};                     // file units to metres (0.001 for a file in mm)
+  HolePolicy holes{HolePolicy::kError};  // what to do with an open mesh
+};
+
+/// Loads an STL (ASCII or binary), OBJ or PLY file into a welded, outward-wound mesh.
+/// Normals in the file are ignored: they come from the winding. Degenerate triangles are
+/// dropped; a mesh that is empty, non-manifold, inconsistently wound, or open (unless
+/// holes == kCap) throws InputError naming the file and the counts. `report` may be null.
+TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, MeshReport* report);
+
+/// Merges vertices closer than `tolerance` (m), drops degenerate triangles, then checks
+/// the edges and, if the mesh is closed and wound inwards, flips it. Exposed for tests and
+/// for meshes built in code.
+TriangleMesh CleanMesh(const TriangleMesh& raw, double tolerance, HolePolicy holes,
+                       MeshReport* report);
+
+}  // namespace ge

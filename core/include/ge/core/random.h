@@ -1,0 +1,23 @@
+#pragma once
+
+#include <cstdint>
+
+namespace ge {
+
+/// A small, fast generator (xoshiro256**) whose stream is fixed by (seed, stream): each
+/// sampler draw or episode gets its own stream, so results do not depend on how work is
+/// split between threads. Identical on every platform, unlike <random>'s distributions.
+class Rng {
+ public:
+  Rng(std::uint64_t seed, std::uint64_t stream);
+
+  std::uint64_t Next();
+  /// Uniform in [0, 1), 53 bits.
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+
+ private:
+  std::uint64_t s_[4];
+};
+
+}  // namespace ge

@@ -1,0 +1,19 @@
+#include "ge/core/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ge {
+
+double RotationAngle(const Eigen::Matrix3d& R) {
+  // atan2 of the axis-angle sine and cosine is accurate near 0 and pi, unlike acos.
+  const double c = 0.5 * (R.trace() - 1.0);
+  const Eigen::Vector3d s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  return std::atan2(0.5 * s.norm(), c);
+}
+
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+}  // namespace ge

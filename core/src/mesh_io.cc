@@ -1,0 +1,206 @@
+#include "ge/core/mesh_io.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <array>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <vector>
+
+#include "ge/core/error.h"
+
+namespace ge {
+namespace {
+
+// Undirected edge key and the triangles that use it, with the direction they run in.
+using Edge = std::pair<int, int>;
+struct EdgeUse {
+  int forward{0};   // uses from the lower to the higher vertex index
+  int backward{0};  // uses the other way
+};
+
+std::map<Edge, EdgeUse> CountEdges(const TriangleMesh& mesh) {
+  std::map<Edge, EdgeUse> edges;
+  for (const Eigen::Vector3i& f : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[k], b = f[(k + 1) % 3];
+      EdgeUse& use = edges[{std::min(a, b), std::max(a, b)}];
+      (a < b ? use.forward : use.backward)++;
+    }
+  }
+  return edges;
+}
+
+// Closes each boundary loop with a fan from its centroid. The loops run along the
+// boundary edges in the direction opposite to their one triangle, so the cap's winding
+// matches its neighbours'.
+int CapHoles(const std::map<Edge, EdgeUse>& edges, TriangleMesh* mesh) {
+  // boundary vertex -> following vertices of its loop (a pinch vertex has two)
+  std::map<int, std::vector<int>> next;
+  for (const auto& [edge, use] : edges) {
+    if (use.forward + use.backward != 1) continue;
+    // The triangle runs first->second when forward; the cap must run the other way.
+    if (use.forward == 1) {
+      next[edge.second].push_back(edge.first);
+    } else {
+      next[edge.first].push_back(edge.second);
+    }
+  }
+  int loops = 0;
+  auto cap = [&](const std::vector<int>& loop) {
+    if (loop.size() < 3) return;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int i : loop) centroid += mesh->vertices[i];
+    centroid /= static_cast<double>(loop.size());
+    const int c = static_cast<int>(mesh->vertices.size());
+    mesh->vertices.push_back(centroid);
+    for (size_t i = 0; i < loop.size(); ++i) {
+      mesh->triangles.emplace_back(loop[i], loop[(i + 1) % loop.size()], c);
+    }
+    ++loops;
+  };
+  while (!next.empty()) {
+    // Walk the boundary; whenever the path comes back to a vertex on it, the stretch since
+    // then is a simple loop. Splitting there keeps a pinch vertex (two loops touching) from
+    // making one figure-of-eight cap whose spokes would be non-manifold.
+    std::vector<int> path{next.begin()->first};
+    std::map<int, size_t> position{{path[0], 0}};
+    for (;;) {
+      auto it = next.find(path.back());
+      if (it == next.end()) break;  // an open chain: cannot happen on a manifold boundary
+      const int w = it->second.back();
+      it->second.pop_back();
+      if (it->second.empty()) next.erase(it);
+      const auto seen = position.find(w);
+      if (seen == position.end()) {
+        position[w] = path.size();
+        path.push_back(w);
+        continue;
+      }
+      cap(std::vector<int>(path.begin() + static_cast<long>(seen->second), path.end()));
+      for (size_t i = seen->second + 1; i < path.size(); ++i) position.erase(path[i]);
+      path.resize(seen->second + 1);
+      if (path.size() == 1 && !next.count(path[0])) break;
+    }
+  }
+  return loops;
+}
+
+void FlipAll(TriangleMesh* mesh) {
+  for (Eigen::Vector3i& f : mesh->triangles) std::swap(f[1], f[2]);
+}
+
+}  // namespace
+
+TriangleMesh CleanMesh(const TriangleMesh& raw, double tolerance, HolePolicy holes,
+                       MeshReport* report) {
+  MeshReport local;
+  MeshReport& r = report ? *report : local;
+  r = MeshReport{};
+  r.input_triangles = static_cast<int>(raw.triangles.size());
+
+  // Weld on a grid of cell `tolerance`: vertices that STL repeats per facet become one.
+  TriangleMesh mesh;
+  std::map<std::array<long long, 3>, int> cell_to_vertex;
+  std::vector<int> remap(raw.vertices.size());
+  for (size_t i = 0; i < raw.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = raw.vertices[i];
+    const std::array<long long, 3> key{std::llround(v.x() / tolerance),
+                                       std::llround(v.y() / tolerance),
+                                       std::llround(v.z() / tolerance)};
+    auto [it, inserted] = cell_to_vertex.try_emplace(key, static_cast<int>(mesh.vertices.size()));
+    if (inserted) mesh.vertices.push_back(v);
+    remap[i] = it->second;
+  }
+  for (const Eigen::Vector3i& f : raw.triangles) {
+    const Eigen::Vector3i g(remap[f[0]], remap[f[1]], remap[f[2]]);
+    const bool repeated = g[0] == g[1] || g[1] == g[2] || g[0] == g[2];
+    const double twice_area = (mesh.vertices[g[1]] - mesh.vertices[g[0]])
+                                  .cross(mesh.vertices[g[2]] - mesh.vertices[g[0]])
+                                  .norm();
+    if (repeated || !(twice_area > tolerance * tolerance)) {
+      ++r.degenerate_removed;
+      continue;
+    }
+    mesh.triangles.push_back(g);
+  }
+
+  std::map<Edge, EdgeUse> edges = CountEdges(mesh);
+  for (const auto& [edge, use] : edges) {
+    const int uses = use.forward + use.backward;
+    if (uses == 1) ++r.boundary_edges;
+    if (uses > 2) ++r.non_manifold_edges;
+    if (uses == 2 && use.forward != 1) ++r.inconsistent_edges;
+  }
+  if (r.boundary_edges > 0 && holes == HolePolicy::kCap && r.non_manifold_edges == 0 &&
+      r.inconsistent_edges == 0) {
+    r.holes_capped = CapHoles(edges, &mesh);
+  }
+  if (r.inconsistent_edges == 0 && mesh.SignedVolume() < 0) {
+    FlipAll(&mesh);
+    r.flipped_inside_out = true;
+  }
+  return mesh;
+}
+
+TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, MeshReport* report) {
+  const SourceLocation at{path};
+  if (!std::filesystem::is_regular_file(path)) ThrowInputError(at, "mesh file not found");
+  Assimp::Importer importer;
+  // No vertex joining or normal generation here: Assimp's joiner compares normals too,
+  // so we weld by position ourselves and derive normals from the winding.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
+  if (scene == nullptr) {
+    ThrowInputError(at, std::string("cannot read mesh: ") + importer.GetErrorString());
+  }
+  TriangleMesh raw;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* in = scene->mMeshes[m];
+    const int base = static_cast<int>(raw.vertices.size());
+    for (unsigned v = 0; v < in->mNumVertices; ++v) {
+      const aiVector3D& p = in->mVertices[v];
+      const Eigen::Vector3d q = options.scale * Eigen::Vector3d(p.x, p.y, p.z);
+      if (!q.allFinite()) ThrowInputError(at, "mesh has a non-finite vertex coordinate");
+      raw.vertices.push_back(q);
+    }
+    for (unsigned f = 0; f < in->mNumFaces; ++f) {
+      const aiFace& face = in->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      raw.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
+                                 base + static_cast<int>(face.mIndices[1]),
+                                 base + static_cast<int>(face.mIndices[2]));
+    }
+  }
+  MeshReport local;
+  MeshReport& r = report ? *report : local;
+  const Eigen::AlignedBox3d bounds = [&] {
+    Eigen::AlignedBox3d b;
+    for (const Eigen::Vector3d& v : raw.vertices) b.extend(v);
+    return b;
+  }();
+  // Weld at a millionth of the part's size: far below any feature, far above rounding.
+  const double tolerance =
+      raw.vertices.empty() ? 1e-9 : std::max(1e-9, 1e-6 * bounds.diagonal().norm());
+  TriangleMesh mesh = CleanMesh(raw, tolerance, options.holes, &r);
+  if (mesh.empty()) {
+    ThrowInputError(at, "mesh has no (non-degenerate) triangles");
+  }
+  if (r.non_manifold_edges > 0) {
+    ThrowInputError(at, "mesh is non-manifold: " + std::to_string(r.non_manifold_edges) +
+                            " edges are shared by more than two triangles");
+  }
+  if (r.inconsistent_edges > 0) {
+    ThrowInputError(at, "mesh winding is inconsistent: " + std::to_string(r.inconsistent_edges) +
+                            " edges are traversed the same way by both of their triangles");
+  }
+  if (r.boundary_edges > 0 && r.holes_capped == 0) {
+    ThrowInputError(at, "mesh is open: " + std::to_string(r.boundary_edges) +
+                            " boundary edges (set `holes: cap` in the object file to close them)");
+  }
+  return mesh;
+}
+
+}  // namespace ge

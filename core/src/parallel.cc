@@ -1,0 +1,37 @@
+#include "ge/core/parallel.h"
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+#include <vector>
+
+namespace ge {
+
+void ParallelFor(std::int64_t begin, std::int64_t end, int threads,
+                 const std::function<void(std::int64_t)>& body) {
+  const std::int64_t n = end - begin;
+  if (n <= 0) return;
+  const int workers = static_cast<int>(std::min<std::int64_t>(std::max(threads, 1), n));
+  if (workers == 1) {
+    for (std::int64_t i = begin; i < end; ++i) body(i);
+    return;
+  }
+  const std::int64_t chunk = std::max<std::int64_t>(1, n / (workers * 16));
+  std::atomic<std::int64_t> next{begin};
+  auto work = [&] {
+    for (;;) {
+      const std::int64_t first = next.fetch_add(chunk);
+      if (first >= end) return;
+      const std::int64_t last = std::min(end, first + chunk);
+      for (std::int64_t i = first; i < last; ++i) body(i);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
+int HardwareThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+}  // namespace ge

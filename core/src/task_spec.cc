@@ -1,0 +1,157 @@
+#include "ge/core/task_spec.h"
+
+#include <filesystem>
+
+#include "ge/core/mesh_io.h"
+#include "object_input.h"
+#include "yaml_input.h"
+
+namespace ge {
+namespace {
+
+using internal::MapReader;
+
+// `key` is either a path to an object file or an inline object mapping.
+ObjectModel ReadObjectRef(MapReader& in, const std::string& key) {
+  const YAML::Node node = in.Child(key);
+  if (node.IsMap()) {
+    MapReader object_in = in.Map(key);
+    ObjectModel object = internal::ReadObject(object_in, key);
+    object_in.Finish();
+    return object;
+  }
+  const std::string name = in.String(key, std::nullopt);
+  const std::filesystem::path dir = std::filesystem::path(in.file()).parent_path();
+  const std::string file = (dir / name).lexically_normal().string();
+  if (!std::filesystem::is_regular_file(file)) {
+    in.Fail(key, "name an existing object file (looked for " + file + ")");
+  }
+  return LoadObjectFile(file);
+}
+
+// Runs `read` on each mapping of the list under `key` (an absent key is an empty list).
+template <typename ReadItem>
+void ForEachItem(MapReader& in, const std::string& key, ReadItem read) {
+  const YAML::Node list = in.Child(key);
+  if (!list.IsDefined()) return;
+  in.Require(list.IsSequence(), key, "be a list");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string prefix = in.prefix() + key + "[" + std::to_string(i) + "].";
+    if (!list[i].IsMap()) {
+      ThrowInputError(internal::LocationOf(in.file(), list[i]), prefix + " must be a mapping");
+    }
+    MapReader item(in.file(), list[i], prefix);
+    read(item);
+    item.Finish();
+  }
+}
+
+Environment ReadEnvironment(MapReader& task_in) {
+  Environment env;
+  std::optional<MapReader> in = task_in.MaybeMap("environment");
+  if (!in) return env;
+  ForEachItem(*in, "planes", [&](MapReader& item) {
+    Plane plane;
+    plane.normal = item.Vector("normal", Eigen::Vector3d::UnitZ());
+    item.Require(plane.normal.norm() > 1e-9, "normal", "be a non-zero vector");
+    plane.normal.normalize();
+    plane.offset = item.Length("offset", 0.0);
+    env.planes.push_back(plane);
+  });
+  ForEachItem(*in, "boxes", [&](MapReader& item) {
+    Box box;
+    box.size = item.LengthVector("size", std::nullopt);
+    item.Require((box.size.array() > 0).all(), item.Has("size") ? "size" : "size_mm",
+                 "hold three positive lengths");
+    box.X_WB = item.Pose("pose");
+    env.boxes.push_back(box);
+  });
+  ForEachItem(*in, "meshes", [&](MapReader& item) {
+    StaticMesh mesh;
+    const std::filesystem::path dir = std::filesystem::path(item.file()).parent_path();
+    mesh.file = (dir / item.String("file", std::nullopt)).lexically_normal().string();
+    MeshLoadOptions options;
+    options.scale = item.Choice("units", {"m", "mm"}, "m") == "mm" ? 1e-3 : 1.0;
+    // A fixed obstacle need not be closed: it only has to be touched, never filled.
+    options.holes = HolePolicy::kCap;
+    mesh.X_WM = item.Pose("pose");
+    try {
+      mesh.mesh = LoadMesh(mesh.file, options, nullptr);
+    } catch (const InputError& e) {
+      ThrowInputError(internal::LocationOf(item.file(), item.node()["file"]),
+                      item.prefix() + "file: " + e.what());
+    }
+    env.meshes.push_back(std::move(mesh));
+  });
+  in->Finish();
+  return env;
+}
+
+}  // namespace
+
+TaskSpec LoadTaskFile(const std::string& path) {
+  const YAML::Node root = internal::LoadYamlFile(path);
+  MapReader in(path, root);
+  TaskSpec task;
+  task.source = path;
+  task.name = in.String("name", std::filesystem::path(path).stem().string());
+  task.object = ReadObjectRef(in, "object");
+  task.X_WO = in.Pose("object_pose");
+  task.environment = ReadEnvironment(in);
+  ForEachItem(in, "neighbours", [&](MapReader& item) {
+    Neighbour n;
+    n.object = ReadObjectRef(item, "object");
+    n.X_WN = item.Pose("pose");
+    task.neighbours.push_back(std::move(n));
+  });
+  if (std::optional<MapReader> a = in.MaybeMap("approach")) {
+    task.approach.direction = a->Vector("direction", task.approach.direction);
+    a->Require(task.approach.direction.norm() > 1e-9, "direction", "be a non-zero vector");
+    task.approach.direction.normalize();
+    task.approach.cone_angle = a->Angle("cone", task.approach.cone_angle);
+    a->Require(task.approach.cone_angle >= 0 && task.approach.cone_angle <= M_PI, "cone_deg",
+               "be between 0 and 180 degrees");
+    a->Finish();
+  }
+  if (std::optional<MapReader> t = in.MaybeMap("thresholds")) {
+    Thresholds& th = task.thresholds;
+    th.w_min = t->Number("w_min", th.w_min);
+    t->Require(th.w_min >= 0, "w_min", "be zero or more");
+    th.i_max = t->Number("i_max", th.i_max);
+    t->Require(th.i_max >= 0, "i_max", "be zero or more");
+    th.translation_weight = t->Number("translation_weight", th.translation_weight);
+    t->Require(th.translation_weight >= 0, "translation_weight", "be zero or more");
+    th.rotation_weight = t->Number("rotation_weight", th.rotation_weight);
+    t->Require(th.rotation_weight >= 0, "rotation_weight", "be zero or more");
+    t->Finish();
+  }
+  if (std::optional<MapReader> s = in.MaybeMap("sampling")) {
+    SamplerParams& sp = task.sampling;
+    sp.num_samples = s->Integer("n", sp.num_samples);
+    s->Require(sp.num_samples > 0 && sp.num_samples <= 10'000'000, "n",
+               "be between 1 and 10000000");
+    sp.normal_tolerance = s->Angle("normal_tolerance", sp.normal_tolerance);
+    s->Require(sp.normal_tolerance >= 0 && sp.normal_tolerance < M_PI / 2, "normal_tolerance_deg",
+               "be between 0 and 90 degrees");
+    sp.clearance = s->Length("clearance", sp.clearance);
+    s->Require(sp.clearance >= 0, "clearance", "be zero or more");
+    sp.max_draws_per_sample = s->Integer("max_draws_per_sample", sp.max_draws_per_sample);
+    s->Require(sp.max_draws_per_sample >= 1, "max_draws_per_sample", "be at least 1");
+    s->Finish();
+  }
+  if (std::optional<MapReader> f = in.MaybeMap("filter")) {
+    task.filter.distance = f->Length("distance", task.filter.distance);
+    f->Require(task.filter.distance >= 0, "distance", "be zero or more");
+    task.filter.angle = f->Angle("angle", task.filter.angle);
+    f->Require(task.filter.angle >= 0 && task.filter.angle <= M_PI, "angle_deg",
+               "be between 0 and 180 degrees");
+    f->Finish();
+  }
+  const std::int64_t seed = in.Integer("seed", 0);
+  in.Require(seed >= 0, "seed", "be zero or more");
+  task.seed = static_cast<std::uint64_t>(seed);
+  in.Finish();
+  return task;
+}
+
+}  // namespace ge

@@ -1,0 +1,254 @@
+#include "yaml_input.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace ge::internal {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+std::string Describe(const YAML::Node& value) {
+  if (!value.IsDefined() || value.IsNull()) return "missing";
+  if (value.IsScalar()) return value.Scalar();
+  std::ostringstream out;
+  out << YAML::Dump(value);
+  std::string text = out.str();
+  for (char& c : text) {
+    if (c == '\n') c = ' ';
+  }
+  return text;
+}
+
+// Keys closer than this many edits to a known key are taken for typos of it.
+constexpr size_t kSuggestDistance = 3;
+
+// Edit distance, to suggest the key a typo was meant to be.
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) ThrowInputError({path}, "file not found");
+  try {
+    YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) ThrowInputError({path, 1, 1}, "the file must be a YAML mapping of keys");
+    return root;
+  } catch (const YAML::Exception& e) {
+    ThrowInputError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+  }
+}
+
+SourceLocation LocationOf(const std::string& file, const YAML::Node& node) {
+  // yaml-cpp marks are 0-based.
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return {file};
+  return {file, mark.line + 1, mark.column + 1};
+}
+
+MapReader::MapReader(std::string file, const YAML::Node& node, std::string prefix)
+    : file_(std::move(file)), node_(node), prefix_(std::move(prefix)) {}
+
+bool MapReader::Has(const std::string& key) const { return node_[key].IsDefined(); }
+
+YAML::Node MapReader::Child(const std::string& key) {
+  known_.insert(key);
+  return node_[key];
+}
+
+MapReader MapReader::Map(const std::string& key) {
+  YAML::Node child = Child(key);
+  Require(child.IsMap(), key, "be a mapping of keys");
+  return MapReader(file_, child, prefix_ + key + ".");
+}
+
+std::optional<MapReader> MapReader::MaybeMap(const std::string& key) {
+  known_.insert(key);
+  if (!Has(key)) return std::nullopt;
+  return Map(key);
+}
+
+void MapReader::Fail(const std::string& given_key, const std::string& must) const {
+  // Blame the key as the file spells it: `length` may have been given as `length_mm`.
+  std::string key = given_key;
+  for (const std::string& form : {given_key + "_mm", given_key + "_deg"}) {
+    if (!Has(given_key) && Has(form)) key = form;
+  }
+  const YAML::Node value = node_[key];
+  if (!value.IsDefined()) {
+    // A required key that is missing is most often a typo of a key that is present.
+    for (const auto& entry : node_) {
+      const std::string present = entry.first.as<std::string>();
+      if (known_.count(present)) continue;
+      for (const std::string& form : {key, key + "_mm", key + "_deg"}) {
+        if (EditDistance(present, form) < kSuggestDistance) {
+          ThrowInputError(
+              LocationOf(file_, entry.first),
+              "unknown key " + prefix_ + present + " (did you mean " + prefix_ + form + "?)");
+        }
+      }
+    }
+  }
+  const SourceLocation at = LocationOf(file_, value.IsDefined() ? value : node_);
+  ThrowInputError(at, prefix_ + key + " (" + Describe(value) + ") must " + must);
+}
+
+std::optional<std::string> MapReader::OneOf(const std::vector<std::string>& names) {
+  std::optional<std::string> found;
+  for (const std::string& name : names) {
+    known_.insert(name);
+    if (!Has(name)) continue;
+    if (found) Fail(name, "not be given together with " + prefix_ + *found);
+    found = name;
+  }
+  return found;
+}
+
+double MapReader::ScalarNumber(const std::string& key, const YAML::Node& value) const {
+  double x = 0;
+  if (!value.IsScalar() || !YAML::convert<double>::decode(value, x)) Fail(key, "be a number");
+  Require(std::isfinite(x), key, "be finite");
+  return x;
+}
+
+std::string MapReader::String(const std::string& key, const std::optional<std::string>& fallback) {
+  const YAML::Node value = Child(key);
+  if (!value.IsDefined()) {
+    if (!fallback) Fail(key, "be given");
+    return *fallback;
+  }
+  Require(value.IsScalar(), key, "be a string");
+  return value.Scalar();
+}
+
+std::string MapReader::Choice(const std::string& key, const std::vector<std::string>& choices,
+                              const std::string& fallback) {
+  const std::string value = String(key, fallback);
+  for (const std::string& c : choices) {
+    if (value == c) return value;
+  }
+  std::string list;
+  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
+  Fail(key, "be one of: " + list);
+}
+
+double MapReader::Number(const std::string& key, const std::optional<double>& fallback) {
+  const YAML::Node value = Child(key);
+  if (!value.IsDefined()) {
+    if (!fallback) Fail(key, "be given");
+    return *fallback;
+  }
+  return ScalarNumber(key, value);
+}
+
+std::int64_t MapReader::Integer(const std::string& key,
+                                const std::optional<std::int64_t>& fallback) {
+  const YAML::Node value = Child(key);
+  if (!value.IsDefined()) {
+    if (!fallback) Fail(key, "be given");
+    return *fallback;
+  }
+  long long x = 0;
+  if (!value.IsScalar() || !YAML::convert<long long>::decode(value, x)) {
+    Fail(key, "be a whole number");
+  }
+  return x;
+}
+
+double MapReader::Length(const std::string& key, const std::optional<double>& fallback_m) {
+  const std::optional<std::string> name = OneOf({key, key + "_mm"});
+  if (!name) {
+    if (!fallback_m) Fail(key, "be given (in metres, or as " + key + "_mm)");
+    return *fallback_m;
+  }
+  const double x = ScalarNumber(*name, node_[*name]);
+  return *name == key ? x : 1e-3 * x;
+}
+
+double MapReader::Angle(const std::string& key, const std::optional<double>& fallback_rad) {
+  const std::string name = key + "_deg";
+  if (!Has(name)) {
+    known_.insert(name);
+    if (!fallback_rad) Fail(name, "be given (in degrees)");
+    return *fallback_rad;
+  }
+  return kDegToRad * Number(name, std::nullopt);
+}
+
+Eigen::Vector3d MapReader::Vector(const std::string& key,
+                                  const std::optional<Eigen::Vector3d>& fallback) {
+  const YAML::Node value = Child(key);
+  if (!value.IsDefined()) {
+    if (!fallback) Fail(key, "be given as [x, y, z]");
+    return *fallback;
+  }
+  Require(value.IsSequence() && value.size() == 3, key, "be a list of three numbers [x, y, z]");
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    double x = 0;
+    if (!value[i].IsScalar() || !YAML::convert<double>::decode(value[i], x)) {
+      Fail(key, "be a list of three numbers [x, y, z]");
+    }
+    Require(std::isfinite(x), key, "hold finite numbers");
+    v[i] = x;
+  }
+  return v;
+}
+
+Eigen::Vector3d MapReader::LengthVector(const std::string& key,
+                                        const std::optional<Eigen::Vector3d>& fallback_m) {
+  const std::optional<std::string> name = OneOf({key, key + "_mm"});
+  if (!name) {
+    if (!fallback_m) Fail(key, "be given as [x, y, z] (in metres, or as " + key + "_mm)");
+    return *fallback_m;
+  }
+  const Eigen::Vector3d v = Vector(*name, std::nullopt);
+  return *name == key ? v : Eigen::Vector3d(1e-3 * v);
+}
+
+Eigen::Isometry3d MapReader::Pose(const std::string& key) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  std::optional<MapReader> pose = MaybeMap(key);
+  if (!pose) return X;
+  const Eigen::Vector3d rpy = kDegToRad * pose->Vector("rpy_deg", Eigen::Vector3d::Zero());
+  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = pose->LengthVector("xyz", Eigen::Vector3d::Zero());
+  pose->Finish();
+  return X;
+}
+
+void MapReader::Finish() const {
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (known_.count(key)) continue;
+    std::string message = "unknown key " + prefix_ + key;
+    const std::string* best = nullptr;
+    size_t best_distance = kSuggestDistance;
+    for (const std::string& k : known_) {
+      const size_t d = EditDistance(key, k);
+      if (d < best_distance) best = &k, best_distance = d;
+    }
+    if (best) message += " (did you mean " + prefix_ + *best + "?)";
+    ThrowInputError(LocationOf(file_, entry.first), message);
+  }
+}
+
+}  // namespace ge::internal

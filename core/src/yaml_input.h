@@ -1,0 +1,76 @@
+#pragma once
+
+// Location-aware reading of the project's YAML files: every value read through a
+// MapReader can be blamed on its file, line and column, and unknown keys are errors.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "ge/core/error.h"
+
+namespace ge::internal {
+
+/// Parses a YAML file; a missing file or a syntax error throws InputError with the place.
+YAML::Node LoadYamlFile(const std::string& path);
+
+SourceLocation LocationOf(const std::string& file, const YAML::Node& node);
+
+/// Reads the keys of one YAML mapping. Each getter marks its key as known; Finish()
+/// throws on any key nobody asked for. Keys are reported with their full dotted path.
+class MapReader {
+ public:
+  MapReader(std::string file, const YAML::Node& node, std::string prefix = "");
+
+  bool Has(const std::string& key) const;
+  const YAML::Node& node() const { return node_; }
+  const std::string& file() const { return file_; }
+  const std::string& prefix() const { return prefix_; }
+
+  /// The child node, or an undefined node when absent (and the key is marked known).
+  YAML::Node Child(const std::string& key);
+  MapReader Map(const std::string& key);                      // requires the key to be a mapping
+  std::optional<MapReader> MaybeMap(const std::string& key);  // nullopt when absent
+
+  std::string String(const std::string& key, const std::optional<std::string>& fallback);
+  std::string Choice(const std::string& key, const std::vector<std::string>& choices,
+                     const std::string& fallback);
+  double Number(const std::string& key, const std::optional<double>& fallback);
+  std::int64_t Integer(const std::string& key, const std::optional<std::int64_t>& fallback);
+  /// A length given as `key` (metres) or `key_mm` (millimetres); returns metres.
+  double Length(const std::string& key, const std::optional<double>& fallback_m);
+  /// An angle given as `key_deg`; returns radians.
+  double Angle(const std::string& key, const std::optional<double>& fallback_rad);
+  Eigen::Vector3d Vector(const std::string& key, const std::optional<Eigen::Vector3d>& fallback);
+  /// A length triple given as `key` (m) or `key_mm`.
+  Eigen::Vector3d LengthVector(const std::string& key,
+                               const std::optional<Eigen::Vector3d>& fallback_m);
+  /// A pose mapping {xyz | xyz_mm, rpy_deg}; identity when absent.
+  Eigen::Isometry3d Pose(const std::string& key);
+
+  /// Throws "file:line:col: prefix.key (value) must be ...".
+  [[noreturn]] void Fail(const std::string& key, const std::string& must) const;
+  void Require(bool ok, const std::string& key, const std::string& must) const {
+    if (!ok) Fail(key, must);
+  }
+
+  /// Throws on the first key that no getter asked for.
+  void Finish() const;
+
+ private:
+  // The key actually present among `names`; at most one may be present.
+  std::optional<std::string> OneOf(const std::vector<std::string>& names);
+  double ScalarNumber(const std::string& key, const YAML::Node& value) const;
+
+  std::string file_;
+  YAML::Node node_;
+  std::string prefix_;
+  std::set<std::string> known_;
+};
+
+}  // namespace ge::internal

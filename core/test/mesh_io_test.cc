@@ -1,0 +1,150 @@
+#include "ge/core/mesh_io.h"
+
+#include <cstring>
+#include <sstream>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "temp_files.h"
+
+namespace ge {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+// An ASCII STL of the given triangles, with all-zero facet normals like rotorcap.stl.
+std::string AsciiStl(const TriangleMesh& mesh) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "solid test\n";
+  for (const Eigen::Vector3i& f : mesh.triangles) {
+    out << "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& v = mesh.vertices[f[k]];
+      out << "vertex " << v.x() << " " << v.y() << " " << v.z() << "\n";
+    }
+    out << "endloop\nendfacet\n";
+  }
+  out << "endsolid test\n";
+  return out.str();
+}
+
+std::string BinaryStl(const TriangleMesh& mesh) {
+  std::string out(80, ' ');
+  const std::uint32_t n = static_cast<std::uint32_t>(mesh.triangles.size());
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  for (const Eigen::Vector3i& f : mesh.triangles) {
+    float data[12] = {0};
+    for (int k = 0; k < 3; ++k) {
+      for (int c = 0; c < 3; ++c) data[3 + 3 * k + c] = static_cast<float>(mesh.vertices[f[k]][c]);
+    }
+    out.append(reinterpret_cast<const char*>(data), sizeof data);
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+TEST(MeshIoTest, RotorCapWithZeroNormalsLoadsClosedAndOutward) {
+  MeshReport report;
+  const TriangleMesh mesh =
+      LoadMesh(testing::SharedData("meshes/rotorcap.stl"), MeshLoadOptions{}, &report);
+  EXPECT_EQ(mesh.triangles.size(), 684u);
+  EXPECT_EQ(mesh.vertices.size(), 344u);
+  EXPECT_TRUE(report.watertight());
+  EXPECT_EQ(report.inconsistent_edges, 0);
+  EXPECT_NEAR(mesh.SignedVolume(), 9.0955e-5, 1e-8);
+  EXPECT_NEAR(mesh.Bounds().sizes().z(), 0.115, 1e-8);  // STL stores floats
+}
+
+TEST(MeshIoTest, OpenDoltMeshIsAnErrorUnlessCapped) {
+  const std::string path = testing::SharedData("meshes/dolt_tthing.stl");
+  EXPECT_THAT([&] { LoadMesh(path, MeshLoadOptions{}, nullptr); },
+              ThrowsMessage<InputError>(
+                  AllOf(HasSubstr("dolt_tthing.stl"), HasSubstr("414 boundary edges"))));
+  MeshReport report;
+  const TriangleMesh mesh = LoadMesh(path, {1.0, HolePolicy::kCap}, &report);
+  EXPECT_EQ(report.boundary_edges, 414);
+  EXPECT_EQ(report.holes_capped, 2);
+  MeshReport again;
+  CleanMesh(mesh, 1e-9, HolePolicy::kError, &again);
+  EXPECT_TRUE(again.watertight()) << again.boundary_edges << " boundary edges left";
+  EXPECT_EQ(again.inconsistent_edges, 0);
+  EXPECT_GT(mesh.SignedVolume(), 5e-5);
+}
+
+TEST(MeshIoTest, BinaryStlObjAndPlyGiveTheSameBox) {
+  const TriangleMesh box = MakeBoxMesh({0.1, 0.2, 0.3});
+  testing::TempDir dir;
+  std::ostringstream obj, ply;
+  for (const auto& v : box.vertices) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& f : box.triangles)
+    obj << "f " << f[0] + 1 << " " << f[1] + 1 << " " << f[2] + 1 << "\n";
+  ply << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : box.vertices) ply << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& f : box.triangles) ply << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  for (const std::string& path :
+       {dir.Write("box.stl", BinaryStl(box)), dir.Write("box.obj", obj.str()),
+        dir.Write("box.ply", ply.str())}) {
+    MeshReport report;
+    const TriangleMesh mesh = LoadMesh(path, MeshLoadOptions{}, &report);
+    EXPECT_EQ(mesh.triangles.size(), 12u) << path;
+    EXPECT_EQ(mesh.vertices.size(), 8u) << path;
+    EXPECT_NEAR(mesh.SignedVolume(), 0.006, 1e-8) << path;
+  }
+}
+
+TEST(MeshIoTest, ScaleConvertsMillimetres) {
+  testing::TempDir dir;
+  const std::string path = dir.Write("box_mm.stl", AsciiStl(MakeBoxMesh({100, 200, 300})));
+  const TriangleMesh mesh = LoadMesh(path, {1e-3, HolePolicy::kError}, nullptr);
+  EXPECT_NEAR(mesh.SignedVolume(), 0.006, 1e-12);
+}
+
+TEST(MeshIoTest, InsideOutMeshIsFlipped) {
+  TriangleMesh box = MakeBoxMesh({1, 1, 1});
+  for (Eigen::Vector3i& f : box.triangles) std::swap(f[1], f[2]);
+  testing::TempDir dir;
+  MeshReport report;
+  const TriangleMesh mesh =
+      LoadMesh(dir.Write("inverted.stl", AsciiStl(box)), MeshLoadOptions{}, &report);
+  EXPECT_TRUE(report.flipped_inside_out);
+  EXPECT_NEAR(mesh.SignedVolume(), 1.0, 1e-12);
+}
+
+TEST(MeshIoTest, InconsistentWindingIsAnError) {
+  TriangleMesh box = MakeBoxMesh({1, 1, 1});
+  std::swap(box.triangles[3][1], box.triangles[3][2]);
+  testing::TempDir dir;
+  const std::string path = dir.Write("bad.stl", AsciiStl(box));
+  EXPECT_THAT([&] { LoadMesh(path, MeshLoadOptions{}, nullptr); },
+              ThrowsMessage<InputError>(AllOf(HasSubstr("bad.stl"), HasSubstr("inconsistent"))));
+}
+
+TEST(MeshIoTest, DegenerateTrianglesAreDroppedAndCounted) {
+  TriangleMesh box = MakeBoxMesh({1, 1, 1});
+  box.vertices.push_back(box.vertices[0]);
+  box.triangles.emplace_back(0, 1, 8);  // repeats vertex 0 after welding
+  testing::TempDir dir;
+  MeshReport report;
+  const TriangleMesh mesh =
+      LoadMesh(dir.Write("degenerate.stl", AsciiStl(box)), MeshLoadOptions{}, &report);
+  EXPECT_EQ(report.degenerate_removed, 1);
+  EXPECT_EQ(mesh.triangles.size(), 12u);
+}
+
+TEST(MeshIoTest, EmptyAndMissingFilesNameThePath) {
+  testing::TempDir dir;
+  const std::string empty = dir.Write("empty.stl", "solid empty\nendsolid empty\n");
+  EXPECT_THAT([&] { LoadMesh(empty, MeshLoadOptions{}, nullptr); },
+              ThrowsMessage<InputError>(HasSubstr("empty.stl")));
+  const std::string zero = dir.Write("zero.stl", "");
+  EXPECT_THAT([&] { LoadMesh(zero, MeshLoadOptions{}, nullptr); },
+              ThrowsMessage<InputError>(HasSubstr("zero.stl")));
+  EXPECT_THAT([&] { LoadMesh(dir.Path("nope.stl"), MeshLoadOptions{}, nullptr); },
+              ThrowsMessage<InputError>(AllOf(HasSubstr("nope.stl"), HasSubstr("not found"))));
+}
+
+}  // namespace
+}  // namespace ge

@@ -1,0 +1,34 @@
+#include "ge/core/random.h"
+
+#include "gtest/gtest.h"
+
+namespace ge {
+namespace {
+
+TEST(RngTest, SameSeedAndStreamRepeat) {
+  Rng a(7, 3), b(7, 3);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.Next(), b.Next());
+}
+
+TEST(RngTest, NeighbouringStreamsDiffer) {
+  Rng a(7, 3), b(7, 4), c(8, 3);
+  const std::uint64_t x = a.Next();
+  EXPECT_NE(x, b.Next());
+  EXPECT_NE(x, c.Next());
+}
+
+TEST(RngTest, UniformIsInRangeWithTheRightMean) {
+  Rng rng(1, 0);
+  double sum = 0;
+  constexpr int kN = 100000;
+  for (int i = 0; i < kN; ++i) {
+    const double u = rng.Uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+  }
+  EXPECT_NEAR(sum / kN, 0.5, 0.005);
+}
+
+}  // namespace
+}  // namespace ge

@@ -1,0 +1,98 @@
+#include "ge/core/task_spec.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "temp_files.h"
+
+namespace ge {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+class TaskSpecTest : public ::testing::Test {
+ protected:
+  TaskSpecTest() {
+    dir_.Write("parts/cap.yaml",
+               "mesh: " + testing::SharedData("meshes/rotorcap.stl") + "\nmass: 1.0\n");
+  }
+  std::string Task(const std::string& body) const { return dir_.Write("task.yaml", body); }
+  testing::TempDir dir_;
+};
+
+TEST_F(TaskSpecTest, ReadsEverySection) {
+  const TaskSpec task = LoadTaskFile(Task(R"(name: belt
+object: parts/cap.yaml
+object_pose: {xyz_mm: [0, 0, 10], rpy_deg: [0, 0, 90]}
+environment:
+  planes: [{normal: [0, 0, 1], offset: 0}]
+  boxes: [{size_mm: [500, 100, 20], pose: {xyz: [0, 0, -0.01]}}]
+neighbours:
+  - {object: parts/cap.yaml, pose: {xyz_mm: [75, 0, 0]}}
+approach: {direction: [0, -1, 0], cone_deg: 45}
+thresholds: {w_min: 0.01, i_max: 0.05}
+sampling: {n: 500, normal_tolerance_deg: 10, clearance_mm: 5}
+filter: {distance_mm: 5, angle_deg: 15}
+seed: 42
+)"));
+  EXPECT_EQ(task.name, "belt");
+  EXPECT_EQ(task.object.name, "cap");
+  EXPECT_NEAR(task.X_WO.translation().z(), 0.01, 1e-15);
+  EXPECT_TRUE(task.X_WO.linear().col(0).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  ASSERT_EQ(task.environment.planes.size(), 1u);
+  ASSERT_EQ(task.environment.boxes.size(), 1u);
+  EXPECT_NEAR(task.environment.boxes[0].size.x(), 0.5, 1e-15);
+  ASSERT_EQ(task.neighbours.size(), 1u);
+  EXPECT_NEAR(task.neighbours[0].X_WN.translation().x(), 0.075, 1e-15);
+  EXPECT_TRUE(task.approach.direction.isApprox(-Eigen::Vector3d::UnitY()));
+  EXPECT_NEAR(task.approach.cone_angle, M_PI / 4, 1e-15);
+  EXPECT_DOUBLE_EQ(task.thresholds.i_max, 0.05);
+  EXPECT_EQ(task.sampling.num_samples, 500);
+  EXPECT_NEAR(task.sampling.clearance, 0.005, 1e-15);
+  EXPECT_NEAR(task.filter.distance, 0.005, 1e-15);
+  EXPECT_EQ(task.seed, 42u);
+}
+
+TEST_F(TaskSpecTest, NanInAPoseNamesTheLine) {
+  const std::string path = Task("object: parts/cap.yaml\nobject_pose: {xyz: [0, .nan, 0]}\n");
+  EXPECT_THAT([&] { LoadTaskFile(path); },
+              ThrowsMessage<InputError>(HasSubstr("task.yaml:2:20: object_pose.xyz")));
+}
+
+TEST_F(TaskSpecTest, MissingObjectFileNamesTheKey) {
+  const std::string path = Task("object: parts/none.yaml\n");
+  EXPECT_THAT([&] { LoadTaskFile(path); },
+              ThrowsMessage<InputError>(AllOf(HasSubstr("task.yaml:1:9: object (parts/none.yaml)"),
+                                              HasSubstr("existing object file"))));
+}
+
+TEST_F(TaskSpecTest, ImpossibleValuesAreRejected) {
+  const std::string zero_n = Task("object: parts/cap.yaml\nsampling: {n: 0}\n");
+  EXPECT_THAT([&] { LoadTaskFile(zero_n); },
+              ThrowsMessage<InputError>(HasSubstr("task.yaml:2:15: sampling.n (0) must be")));
+  const std::string cone = Task("object: parts/cap.yaml\napproach: {cone_deg: 200}\n");
+  EXPECT_THAT([&] { LoadTaskFile(cone); },
+              ThrowsMessage<InputError>(HasSubstr("approach.cone_deg (200) must be")));
+  const std::string box =
+      Task("object: parts/cap.yaml\nenvironment:\n  boxes: [{size: [1, -1, 1]}]\n");
+  EXPECT_THAT([&] { LoadTaskFile(box); },
+              ThrowsMessage<InputError>(HasSubstr("environment.boxes[0].size")));
+}
+
+TEST_F(TaskSpecTest, InlineObjectResolvesItsMeshBesideTheTask) {
+  const TaskSpec task = LoadTaskFile(
+      Task("object:\n  name: inline\n  mesh: " + testing::SharedData("meshes/rotorcap.stl") +
+           "\n  mass: 2\n"));
+  EXPECT_EQ(task.object.name, "inline");
+  EXPECT_DOUBLE_EQ(task.object.mass, 2.0);
+}
+
+TEST_F(TaskSpecTest, BadObjectFileErrorsComeFromThatFile) {
+  dir_.Write("parts/bad.yaml", "mesh: x.stl\nmass: 0\n");
+  const std::string path = Task("object: parts/bad.yaml\n");
+  EXPECT_THAT([&] { LoadTaskFile(path); },
+              ThrowsMessage<InputError>(HasSubstr("bad.yaml:2:7: mass (0) must be positive")));
+}
+
+}  // namespace
+}  // namespace ge

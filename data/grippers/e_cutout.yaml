@@ -1,0 +1,12 @@
+# Reference jaw e: standard with a 10 mm x 120 deg V cutout across the inner face at the TCP.
+name: e_cutout
+jaw:
+  length_mm: 100
+  width_mm: 20
+  depth_mm: 25
+  cutout: {type: prismatic, depth_mm: 10, angle_deg: 120, position_mm: 20}
+tcp_offset_mm: 20
+max_opening_mm: 100
+max_force: 50
+max_speed: 0.1
+friction: 0.4

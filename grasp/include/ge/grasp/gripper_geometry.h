@@ -1,0 +1,42 @@
+#pragma once
+
+#include <vector>
+
+#include "ge/collision/collision_world.h"
+#include "ge/core/gripper.h"
+
+namespace ge::grasp {
+
+/// Pose of jaw 1 (+y) and jaw 2 (-y) in the gripper frame for an opening (m) between the
+/// inner faces; see ge/core/gripper.h for the frames.
+Eigen::Isometry3d X_GJ1(const GripperDesign& g, double opening);
+Eigen::Isometry3d X_GJ2(const GripperDesign& g, double opening);
+/// Pose of the base box's centre, and its size.
+Eigen::Isometry3d X_GBase(const GripperDesign& g);
+Eigen::Vector3d BaseSize(const GripperDesign& g);
+
+/// The jaw surface in its frame J: the given mesh, or the one generated from the parameters.
+TriangleMesh JawMesh(const GripperDesign& g);
+
+/// A gripper's collision geometry, built once per design and shared by all threads.
+class GripperGeometry {
+ public:
+  explicit GripperGeometry(const GripperDesign& design);
+
+  const GripperDesign& design() const { return design_; }
+  /// Jaws `opening` apart and the base, with the gripper at X_WG.
+  std::vector<collision::PlacedShape> Place(const Eigen::Isometry3d& X_WG, double opening) const;
+  /// One point inside each part placed by Place(), in the same order: used to catch a part
+  /// swallowed whole by a closed mesh, which surface-intersection tests cannot see.
+  std::vector<Eigen::Vector3d> InteriorPoints(const Eigen::Isometry3d& X_WG, double opening) const;
+
+ private:
+  GripperGeometry(const GripperDesign& design, const TriangleMesh& jaw);
+
+  GripperDesign design_;
+  collision::Shape jaw_;
+  collision::Shape base_;
+  Eigen::Vector3d p_J_inside_;  // a point inside the jaw, J frame
+};
+
+}  // namespace ge::grasp

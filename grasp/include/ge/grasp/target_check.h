@@ -1,0 +1,33 @@
+#pragma once
+
+#include <vector>
+
+#include "ge/core/grasp.h"
+#include "ge/core/object_model.h"
+#include "ge/grasp/gripper_geometry.h"
+
+namespace ge::grasp {
+
+/// Opening (m) of the real gripper placed for a grasp: the width plus the clearance,
+/// capped at the gripper's maximum.
+double TargetOpening(const GripperDesign& g, double width, double clearance);
+
+/// Checks placements of the open gripper against one part, in the part's frame.
+class TargetChecker {
+ public:
+  TargetChecker(const ObjectModel& object, const GripperGeometry& gripper, double clearance);
+  ~TargetChecker();
+
+  /// True when the open gripper at the grasp touches or is swallowed by the part.
+  bool Collides(const GraspRecord& grasp) const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The samples where the open gripper misses the part (SPEC §2.2), in input order.
+std::vector<GraspRecord> FindTargets(const std::vector<GraspRecord>& samples,
+                                     const TargetChecker& checker, int threads);
+
+}  // namespace ge::grasp

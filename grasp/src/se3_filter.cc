@@ -1,0 +1,68 @@
+#include "ge/grasp/se3_filter.h"
+
+// nanoflann 1.4's dynamic index leaves a bounding box unset until its first build, which
+// GCC 12 flags once inlined here; the box is always built before it is read.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <nanoflann.hpp>
+
+#include "ge/core/geometry.h"
+
+namespace ge::grasp {
+namespace {
+
+// The kept TCPs, as nanoflann's dataset interface wants them.
+struct KeptPoints {
+  std::vector<Eigen::Vector3d> points;
+  size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(size_t i, size_t k) const { return points[i][static_cast<int>(k)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+
+using KdTree =
+    nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, KeptPoints>,
+                                               KeptPoints, 3>;
+
+}  // namespace
+
+double GraspAngle(const Eigen::Isometry3d& X_OA, const Eigen::Isometry3d& X_OB) {
+  const Eigen::Matrix3d R_AB = X_OA.linear().transpose() * X_OB.linear();
+  // Half a turn about z maps (x, y, z) to (-x, -y, z).
+  const Eigen::Matrix3d flip = Eigen::Vector3d(-1, -1, 1).asDiagonal();
+  return std::min(RotationAngle(R_AB), RotationAngle(R_AB * flip));
+}
+
+bool TooClose(const GraspRecord& a, const GraspRecord& b, const FilterParams& params) {
+  return (a.X_OG.translation() - b.X_OG.translation()).norm() < params.distance &&
+         GraspAngle(a.X_OG, b.X_OG) < params.angle;
+}
+
+std::vector<GraspRecord> FilterSe3(const std::vector<GraspRecord>& grasps,
+                                   const FilterParams& params) {
+  std::vector<GraspRecord> kept;
+  KeptPoints kept_points;
+  KdTree tree(3, kept_points, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  std::vector<std::pair<size_t, double>> near;
+  const double radius_sq = params.distance * params.distance;
+  for (const GraspRecord& grasp : grasps) {
+    const Eigen::Vector3d p = grasp.X_OG.translation();
+    nanoflann::RadiusResultSet<double, size_t> result(radius_sq, near);
+    tree.findNeighbors(result, p.data(), nanoflann::SearchParams());
+    bool keep = true;
+    for (const auto& [index, distance_sq] : near) {
+      if (TooClose(grasp, kept[index], params)) {
+        keep = false;
+        break;
+      }
+    }
+    if (!keep) continue;
+    kept.push_back(grasp);
+    kept_points.points.push_back(p);
+    tree.addPoints(kept_points.points.size() - 1, kept_points.points.size() - 1);
+  }
+  return kept;
+}
+
+}  // namespace ge::grasp

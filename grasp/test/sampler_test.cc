@@ -1,0 +1,93 @@
+#include "ge/grasp/sampler.h"
+
+#include "ge/core/geometry.h"
+#include "gtest/gtest.h"
+
+namespace ge::grasp {
+namespace {
+
+ObjectModel Box() { return MakeObjectModel("box", MakeBoxMesh({0.04, 0.06, 0.08}), 1, 0.5); }
+
+SamplerParams Params(std::int64_t n) {
+  SamplerParams p;
+  p.num_samples = n;
+  return p;
+}
+
+ApproachSpec AnyDirection() {
+  ApproachSpec a;
+  a.cone_angle = M_PI;
+  return a;
+}
+
+TEST(SamplerTest, BoxGraspsAreAntipodalFacePairs) {
+  const SampleSet set =
+      SampleGrasps(Box(), Eigen::Isometry3d::Identity(), AnyDirection(), Params(300), 0.1, 1, 2);
+  ASSERT_EQ(set.grasps.size(), 300u);
+  EXPECT_FALSE(set.exhausted);
+  for (const GraspRecord& g : set.grasps) {
+    EXPECT_NEAR(g.n_O1.dot(g.n_O2), -1.0, 1e-12);
+    EXPECT_NEAR((g.p_O1 - g.p_O2).norm(), g.width, 1e-12);
+    // Box widths are its three sizes.
+    const double w = g.width;
+    EXPECT_TRUE(std::abs(w - 0.04) < 1e-9 || std::abs(w - 0.06) < 1e-9 || std::abs(w - 0.08) < 1e-9)
+        << w;
+    const Eigen::Matrix3d R = g.X_OG.linear();
+    EXPECT_TRUE((R.transpose() * R).isIdentity(1e-12));
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+    EXPECT_TRUE(R.col(1).isApprox(g.n_O1, 1e-12));  // +y towards contact 1
+    EXPECT_TRUE(g.X_OG.translation().isApprox(0.5 * (g.p_O1 + g.p_O2), 1e-12));
+  }
+}
+
+TEST(SamplerTest, OpeningRejectsWideGrasps) {
+  const SampleSet set =
+      SampleGrasps(Box(), Eigen::Isometry3d::Identity(), AnyDirection(), Params(200), 0.05, 1, 1);
+  for (const GraspRecord& g : set.grasps) EXPECT_NEAR(g.width, 0.04, 1e-9);
+  EXPECT_GT(set.counts.too_wide, 0);
+}
+
+TEST(SamplerTest, ConeKeepsApproachesInsideAndCountsTheRest) {
+  ApproachSpec top;  // straight down within 30 degrees
+  top.cone_angle = M_PI / 6;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const SampleSet set = SampleGrasps(Box(), X_WO, top, Params(200), 0.1, 3, 2);
+  ASSERT_EQ(set.grasps.size(), 200u);
+  for (const GraspRecord& g : set.grasps) {
+    EXPECT_LE(AngleBetween(X_WO.linear() * g.X_OG.linear().col(2), top.direction),
+              top.cone_angle + 1e-12);
+  }
+  const SamplerCounts& c = set.counts;
+  EXPECT_GT(c.outside_cone, 0);
+  EXPECT_EQ(c.draws, c.accepted + c.no_exit + c.not_opposed + c.too_wide + c.outside_cone);
+}
+
+TEST(SamplerTest, SameSeedSameGraspsForAnyThreadCount) {
+  const ObjectModel box = Box();
+  const SampleSet one =
+      SampleGrasps(box, Eigen::Isometry3d::Identity(), AnyDirection(), Params(500), 0.1, 9, 1);
+  const SampleSet two =
+      SampleGrasps(box, Eigen::Isometry3d::Identity(), AnyDirection(), Params(500), 0.1, 9, 2);
+  const SampleSet other =
+      SampleGrasps(box, Eigen::Isometry3d::Identity(), AnyDirection(), Params(500), 0.1, 10, 2);
+  ASSERT_EQ(one.grasps.size(), two.grasps.size());
+  for (size_t i = 0; i < one.grasps.size(); ++i) {
+    EXPECT_EQ(one.grasps[i].id, two.grasps[i].id);
+    EXPECT_EQ(one.grasps[i].X_OG.matrix(), two.grasps[i].X_OG.matrix());
+  }
+  EXPECT_NE(one.grasps[0].X_OG.matrix(), other.grasps[0].X_OG.matrix());
+}
+
+TEST(SamplerTest, ImpossibleConeExhaustsTheBudget) {
+  ApproachSpec cone;
+  cone.cone_angle = 0;  // a single direction: no draw lands exactly on it
+  SamplerParams p = Params(10);
+  p.max_draws_per_sample = 20;
+  const SampleSet set = SampleGrasps(Box(), Eigen::Isometry3d::Identity(), cone, p, 0.1, 1, 1);
+  EXPECT_TRUE(set.exhausted);
+  EXPECT_EQ(set.counts.draws, 200);
+}
+
+}  // namespace
+}  // namespace ge::grasp

@@ -1,0 +1,13 @@
+add_library(ge_metrics
+  src/wrench_quality.cc
+  src/gripper_metrics.cc)
+add_library(ge::metrics ALIAS ge_metrics)
+target_include_directories(ge_metrics PUBLIC include PRIVATE src)
+target_link_libraries(ge_metrics PUBLIC ge::core PRIVATE Qhull::qhullcpp Qhull::qhull_r)
+
+ge_add_test(ge_metrics_test
+  test/wrench_quality_test.cc
+  test/gripper_metrics_test.cc)
+if(GE_BUILD_TESTS)
+  target_link_libraries(ge_metrics_test PRIVATE ge::metrics)
+endif()

@@ -1,0 +1,81 @@
+#include "ge/pipeline/sampling.h"
+
+#include <chrono>
+#include <cstring>
+
+#include "ge/grasp/gripper_geometry.h"
+#include "ge/grasp/se3_filter.h"
+#include "ge/grasp/target_check.h"
+#include "ge/store/store.h"
+
+namespace ge::pipeline {
+namespace {
+
+class Stopwatch {
+ public:
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gripper,
+                                   std::uint64_t seed, int threads, store::Store* store,
+                                   std::int64_t run) {
+  GraspDatabases db;
+  auto record = [&](const char* stage, const std::vector<GraspRecord>& grasps,
+                    const Stopwatch& clock) {
+    db.seconds[stage] = clock.Seconds();
+    if (store) store->WriteGraspStage(run, stage, grasps, db.seconds[stage]);
+  };
+  {
+    const Stopwatch clock;
+    grasp::SampleSet set = grasp::SampleGrasps(task.object, task.X_WO, task.approach, task.sampling,
+                                               gripper.max_opening, seed, threads);
+    db.samples = std::move(set.grasps);
+    db.sampler = set.counts;
+    db.sampler_exhausted = set.exhausted;
+    record("samples", db.samples, clock);
+  }
+  {
+    const Stopwatch clock;
+    const grasp::GripperGeometry geometry(gripper);
+    const grasp::TargetChecker checker(task.object, geometry, task.sampling.clearance);
+    db.targets = grasp::FindTargets(db.samples, checker, threads);
+    record("targets", db.targets, clock);
+  }
+  {
+    const Stopwatch clock;
+    db.filtered_samples = grasp::FilterSe3(db.samples, task.filter);
+    record("filtered_samples", db.filtered_samples, clock);
+  }
+  {
+    const Stopwatch clock;
+    db.filtered_targets = grasp::FilterSe3(db.targets, task.filter);
+    record("filtered_targets", db.filtered_targets, clock);
+  }
+  return db;
+}
+
+std::uint64_t Digest(const std::vector<GraspRecord>& grasps) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  auto mix = [&h](const void* data, size_t n) {
+    const unsigned char* bytes = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 0x100000001b3ULL;
+  };
+  for (const GraspRecord& g : grasps) {
+    mix(&g.id, sizeof g.id);
+    for (const Eigen::Vector3d* v : {&g.p_O1, &g.n_O1, &g.p_O2, &g.n_O2}) {
+      mix(v->data(), 3 * sizeof(double));
+    }
+    mix(&g.width, sizeof g.width);
+    mix(g.X_OG.matrix().data(), 16 * sizeof(double));
+  }
+  return h;
+}
+
+}  // namespace ge::pipeline

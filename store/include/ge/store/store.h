@@ -1,0 +1,91 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ge/core/grasp.h"
+
+namespace ge::store {
+
+/// Run kinds BeginRun accepts.
+inline constexpr std::array<std::string_view, 2> kRunKinds{"sample", "evaluate"};
+
+/// Grasp databases WriteGraspStage and ReadGrasps accept (SPEC §2.1–2.3). The outcome
+/// databases of SPEC §3 (successes, failures, …) are `episodes` rows selected by outcome.
+inline constexpr std::array<std::string_view, 4> kGraspDatabases{
+    "samples", "targets", "filtered_samples", "filtered_targets"};
+
+/// The stage name WriteEpisodes records.
+inline constexpr std::string_view kEpisodesStage{"episodes"};
+
+/// What a run was started with; stored verbatim.
+struct RunInfo {
+  std::string kind;                 // one of kRunKinds
+  std::string task_file;            // as given on the command line
+  std::string gripper_file;         // as given on the command line
+  std::uint64_t seed{0};            // stored as its two's-complement int64 bit pattern
+  std::string settings_json{"{}"};  // must be valid JSON (the schema checks json_valid)
+};
+
+enum class RunStatus { kRunning, kComplete };
+
+/// One written stage: its name, how many rows it holds, and how long it took.
+struct StageInfo {
+  std::string name;       // one of kGraspDatabases or kEpisodesStage
+  std::int64_t count{0};  // rows in the stage's table
+  double seconds{0};      // wall time the caller spent computing it (s)
+};
+
+/// The study's SQLite file (`study.sqlite`): runs and, per run, its grasp databases and
+/// episodes. Each stage is written in one transaction together with its `stages` row, so
+/// after a crash a stage is either listed with all its rows or absent.
+///
+/// Errors: a path that is not (and cannot become) a gripper-eval store throws InputError;
+/// any other SQLite failure throws std::runtime_error naming the file and SQLite's message,
+/// including writing a stage the run already has and writing to a run that is not running.
+/// Unknown run kinds and database names are caller bugs and fail GE_DEMAND.
+///
+/// Not thread-safe: give each thread its own Store. Several Stores (threads or processes)
+/// may share one file; writers queue behind each other for up to a minute.
+class Store {
+ public:
+  /// Opens `path`, creating the file and schema when missing or empty. Throws InputError
+  /// naming `path` when it is not SQLite, is another application's database, or has a
+  /// schema version this build does not read; such a file is left untouched.
+  static std::unique_ptr<Store> Open(const std::string& path);
+
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+  ~Store();
+
+  /// Adds a run with status 'running' and returns its id.
+  std::int64_t BeginRun(const RunInfo& info);
+  /// Marks a running run 'complete' and stamps its finish time.
+  void FinishRun(std::int64_t run);
+  RunStatus Status(std::int64_t run) const;
+
+  /// Writes a whole grasp database of `run` and its stage row atomically. Rotations are
+  /// stored as unit quaternions with w >= 0.
+  void WriteGraspStage(std::int64_t run, std::string_view database,
+                       const std::vector<GraspRecord>& grasps, double seconds);
+  /// Writes all episodes of `run` and the stage row kEpisodesStage atomically.
+  void WriteEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& episodes, double seconds);
+
+  /// The grasps of one database, by ascending id; empty if that stage is not written.
+  std::vector<GraspRecord> ReadGrasps(std::int64_t run, std::string_view database) const;
+  /// The episodes of `run`, by ascending grasp id. NaN figures read back as NaN.
+  std::vector<EpisodeRecord> ReadEpisodes(std::int64_t run) const;
+  /// The written stages of `run`, in the order they were written.
+  std::vector<StageInfo> Stages(std::int64_t run) const;
+
+ private:
+  class Impl;  // src/: owns the sqlite3 connection and its prepared statements
+  explicit Store(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ge::store

@@ -1,0 +1,545 @@
+#include "ge/store/store.h"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "ge/core/error.h"
+
+namespace ge::store {
+namespace {
+
+// "GEva" in ASCII, in the header at byte 68, so a foreign file is recognised before any read
+// of its tables.
+constexpr int kApplicationId = 0x47457661;
+// Bump on any schema change: files of another version are rejected, not misread.
+constexpr int kSchemaVersion = 1;
+// A writer holds the lock for one stage (tens of ms). Dozens of parallel evaluations on one
+// file can queue for seconds, and failing a study over contention is worse than waiting.
+constexpr int kBusyTimeoutMs = 60'000;
+
+constexpr std::array<Outcome, 4> kOutcomes{Outcome::kSuccess, Outcome::kInterference,
+                                           Outcome::kFailure, Outcome::kUnstable};
+constexpr std::array<FailureReason, 8> kReasons{
+    FailureReason::kNone,        FailureReason::kMissed,    FailureReason::kDropped,
+    FailureReason::kSlipped,     FailureReason::kLowWrench, FailureReason::kFixedCollision,
+    FailureReason::kUnreachable, FailureReason::kUnstable};
+
+constexpr char kNow[] = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+// The per-grasp REAL columns, in the order ToValues() produces them.
+constexpr char kGraspValueColumns[] =
+    "p1_x, p1_y, p1_z, n1_x, n1_y, n1_z, p2_x, p2_y, p2_z, n2_x, n2_y, n2_z, width, "
+    "t_x, t_y, t_z, q_w, q_x, q_y, q_z";
+constexpr int kNumGraspValues = 20;
+using GraspValues = std::array<double, kNumGraspValues>;
+
+GraspValues ToValues(const GraspRecord& g) {
+  GE_DEMAND(g.X_OG.linear().isUnitary(1e-6));
+  // q and -q are the same rotation; w >= 0 makes the stored row unique.
+  Eigen::Quaterniond q(g.X_OG.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;
+  const Eigen::Vector3d& t = g.X_OG.translation();
+  return {g.p_O1.x(), g.p_O1.y(), g.p_O1.z(), g.n_O1.x(), g.n_O1.y(), g.n_O1.z(), g.p_O2.x(),
+          g.p_O2.y(), g.p_O2.z(), g.n_O2.x(), g.n_O2.y(), g.n_O2.z(), g.width,    t.x(),
+          t.y(),      t.z(),      q.w(),      q.x(),      q.y(),      q.z()};
+}
+
+GraspRecord FromValues(std::int64_t id, const GraspValues& v) {
+  GraspRecord g;
+  g.id = id;
+  g.p_O1 = {v[0], v[1], v[2]};
+  g.n_O1 = {v[3], v[4], v[5]};
+  g.p_O2 = {v[6], v[7], v[8]};
+  g.n_O2 = {v[9], v[10], v[11]};
+  g.width = v[12];
+  g.X_OG.translation() = Eigen::Vector3d(v[13], v[14], v[15]);
+  g.X_OG.linear() = Eigen::Quaterniond(v[16], v[17], v[18], v[19]).normalized().toRotationMatrix();
+  return g;
+}
+
+template <typename Range>
+bool Contains(const Range& names, std::string_view name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// "'a', 'b'" for a CHECK (column IN (...)) constraint.
+template <typename Range>
+std::string SqlList(const Range& names) {
+  std::string out;
+  for (const auto& name : names) {
+    if (!out.empty()) out += ", ";
+    out += "'" + std::string(name) + "'";
+  }
+  return out;
+}
+
+template <typename Enum, std::size_t N>
+std::string SqlEnumList(const std::array<Enum, N>& values) {
+  std::vector<std::string_view> names;
+  names.reserve(N);
+  for (Enum v : values) names.push_back(ToString(v));
+  return SqlList(names);
+}
+
+std::string Placeholders(int n) {
+  std::string out = "?";
+  for (int i = 1; i < n; ++i) out += ", ?";
+  return out;
+}
+
+// The schema, with each $LIST replaced by the names the code uses, so the CHECKs and the
+// enums cannot drift apart.
+constexpr char kSchemaTemplate[] = R"(
+CREATE TABLE runs (
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL CHECK (kind IN ($RUN_KINDS)),
+  task_file TEXT NOT NULL,
+  gripper_file TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  settings_json TEXT NOT NULL CHECK (json_valid(settings_json)),
+  status TEXT NOT NULL DEFAULT 'running' CHECK (status IN ('running', 'complete')),
+  started_at TEXT NOT NULL DEFAULT ($NOW),
+  finished_at TEXT,
+  CHECK ((status = 'complete') = (finished_at IS NOT NULL))
+);
+CREATE TABLE stages (
+  run_id INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  name TEXT NOT NULL CHECK (name IN ($STAGES)),
+  count INTEGER NOT NULL CHECK (count >= 0),
+  seconds REAL NOT NULL CHECK (seconds >= 0),
+  written_at TEXT NOT NULL DEFAULT ($NOW),
+  UNIQUE (run_id, name)
+);
+CREATE TRIGGER stages_need_running_run BEFORE INSERT ON stages
+WHEN (SELECT status FROM runs WHERE id = NEW.run_id) IS NOT 'running'
+BEGIN
+  SELECT RAISE(ABORT, 'the run is missing or not running');
+END;
+CREATE TABLE grasps (
+  run_id INTEGER NOT NULL,
+  database TEXT NOT NULL CHECK (database IN ($GRASP_DATABASES)),
+  grasp_id INTEGER NOT NULL,
+  p1_x REAL NOT NULL, p1_y REAL NOT NULL, p1_z REAL NOT NULL,
+  n1_x REAL NOT NULL, n1_y REAL NOT NULL, n1_z REAL NOT NULL,
+  p2_x REAL NOT NULL, p2_y REAL NOT NULL, p2_z REAL NOT NULL,
+  n2_x REAL NOT NULL, n2_y REAL NOT NULL, n2_z REAL NOT NULL,
+  width REAL NOT NULL,
+  t_x REAL NOT NULL, t_y REAL NOT NULL, t_z REAL NOT NULL,
+  q_w REAL NOT NULL CHECK (q_w >= 0), q_x REAL NOT NULL, q_y REAL NOT NULL, q_z REAL NOT NULL,
+  PRIMARY KEY (run_id, database, grasp_id),
+  FOREIGN KEY (run_id, database) REFERENCES stages (run_id, name) ON DELETE CASCADE
+) WITHOUT ROWID;
+CREATE TABLE episodes (
+  run_id INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  grasp_id INTEGER NOT NULL,
+  outcome TEXT NOT NULL CHECK (outcome IN ($OUTCOMES)),
+  reason TEXT NOT NULL CHECK (reason IN ($REASONS)),
+  epsilon REAL,
+  interference REAL,
+  slip REAL,
+  PRIMARY KEY (run_id, grasp_id)
+) WITHOUT ROWID;
+PRAGMA application_id = $APPLICATION_ID;
+PRAGMA user_version = $SCHEMA_VERSION;
+)";
+
+std::string SchemaSql() {
+  std::vector<std::string_view> stages(kGraspDatabases.begin(), kGraspDatabases.end());
+  stages.push_back(kEpisodesStage);
+  const std::pair<std::string_view, std::string> substitutions[] = {
+      {"$RUN_KINDS", SqlList(kRunKinds)},
+      {"$STAGES", SqlList(stages)},
+      {"$GRASP_DATABASES", SqlList(kGraspDatabases)},
+      {"$OUTCOMES", SqlEnumList(kOutcomes)},
+      {"$REASONS", SqlEnumList(kReasons)},
+      {"$NOW", kNow},
+      {"$APPLICATION_ID", std::to_string(kApplicationId)},
+      {"$SCHEMA_VERSION", std::to_string(kSchemaVersion)}};
+  std::string sql = kSchemaTemplate;
+  for (const auto& [token, value] : substitutions) {
+    for (std::size_t at = sql.find(token); at != std::string::npos;
+         at = sql.find(token, at + value.size())) {
+      sql.replace(at, token.size(), value);
+    }
+  }
+  return sql;
+}
+
+std::string Hex(int value) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof(buffer), "0x%08x", static_cast<unsigned>(value));
+  return buffer;
+}
+
+struct ConnectionCloser {
+  void operator()(sqlite3* db) const { sqlite3_close(db); }
+};
+struct StatementFinalizer {
+  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+};
+using StatementPtr = std::unique_ptr<sqlite3_stmt, StatementFinalizer>;
+
+// Resets a cached statement on scope exit, which ends its read snapshot (a WAL reader
+// left open blocks checkpoints) and readies it for reuse.
+class Use {
+ public:
+  explicit Use(const StatementPtr& statement) : s_(statement.get()) {}
+  Use(const Use&) = delete;
+  Use& operator=(const Use&) = delete;
+  ~Use() { sqlite3_reset(s_); }
+  sqlite3_stmt* get() const { return s_; }
+
+ private:
+  sqlite3_stmt* s_;
+};
+
+// Rolls back unless the transaction was committed. A failed COMMIT may leave it open, and
+// some errors roll it back already. A ROLLBACK error here has nowhere to go, and closing the
+// connection rolls back anyway.
+class RollbackGuard {
+ public:
+  explicit RollbackGuard(sqlite3* db) : db_(db) {}
+  RollbackGuard(const RollbackGuard&) = delete;
+  RollbackGuard& operator=(const RollbackGuard&) = delete;
+  ~RollbackGuard() {
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+
+ private:
+  sqlite3* db_;
+};
+
+}  // namespace
+
+class Store::Impl {
+ public:
+  Impl(std::string path, std::unique_ptr<sqlite3, ConnectionCloser> db)
+      : path_(std::move(path)), db_(std::move(db)) {}
+
+  void Initialize();
+
+  [[noreturn]] void Fail(std::string_view doing) const {
+    throw std::runtime_error(path_ + ": " + std::string(doing) + ": " + sqlite3_errmsg(db_.get()));
+  }
+  void Check(int rc, std::string_view doing) const {
+    if (rc != SQLITE_OK) Fail(doing);
+  }
+  void Exec(const std::string& sql, std::string_view doing) const {
+    Check(sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, nullptr), doing);
+  }
+  // True while `s` yields rows, false when it is done.
+  bool Step(sqlite3_stmt* s, std::string_view doing) const {
+    const int rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    Fail(doing);
+  }
+  void Bind(sqlite3_stmt* s, int i, std::int64_t v, std::string_view doing) const {
+    Check(sqlite3_bind_int64(s, i, v), doing);
+  }
+  // NaN binds as NULL: SQLite has no NaN.
+  void Bind(sqlite3_stmt* s, int i, double v, std::string_view doing) const {
+    Check(sqlite3_bind_double(s, i, v), doing);
+  }
+  void Bind(sqlite3_stmt* s, int i, std::string_view v, std::string_view doing) const {
+    Check(sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT), doing);
+  }
+
+  // Writes one stage row and, through `write_rows`, its rows in one transaction.
+  void WriteStage(std::int64_t run, std::string_view name, std::size_t count, double seconds,
+                  const std::function<void(const std::string& doing)>& write_rows);
+
+  std::string path_;
+  std::unique_ptr<sqlite3, ConnectionCloser> db_;
+  // Declared after db_ so that they are finalized before it closes.
+  StatementPtr insert_run_, finish_run_, select_status_, insert_stage_, select_stages_,
+      insert_grasp_, select_grasps_, insert_episode_, select_episodes_;
+
+ private:
+  enum class Layout { kEmpty, kStore };
+  Layout Inspect() const;
+  StatementPtr Prepare(const std::string& sql) const;
+};
+
+Store::Impl::Layout Store::Impl::Inspect() const {
+  // Read-only, so a foreign file is left exactly as it was.
+  sqlite3_stmt* raw = nullptr;
+  int rc = sqlite3_prepare_v2(db_.get(),
+                              "SELECT (SELECT application_id FROM pragma_application_id), "
+                              "(SELECT user_version FROM pragma_user_version), "
+                              "(SELECT count(*) FROM sqlite_schema)",
+                              -1, &raw, nullptr);
+  const StatementPtr s(raw);
+  if (rc == SQLITE_OK) {
+    rc = sqlite3_step(s.get());
+    if (rc == SQLITE_ROW) rc = SQLITE_OK;
+  }
+  if (rc == SQLITE_NOTADB || rc == SQLITE_CORRUPT) {
+    ThrowInputError({path_}, std::string("not a gripper-eval store: ") + sqlite3_errmsg(db_.get()));
+  }
+  Check(rc, "reading the store header");
+  const int application_id = sqlite3_column_int(s.get(), 0);
+  const int version = sqlite3_column_int(s.get(), 1);
+  const int objects = sqlite3_column_int(s.get(), 2);
+  if (application_id == 0 && version == 0 && objects == 0) return Layout::kEmpty;
+  if (application_id != kApplicationId) {
+    ThrowInputError({path_}, "not a gripper-eval store: application_id " + Hex(application_id) +
+                                 ", expected " + Hex(kApplicationId));
+  }
+  if (version != kSchemaVersion) {
+    ThrowInputError({path_}, "store schema version " + std::to_string(version) +
+                                 ", but this build reads version " +
+                                 std::to_string(kSchemaVersion));
+  }
+  return Layout::kStore;
+}
+
+StatementPtr Store::Impl::Prepare(const std::string& sql) const {
+  sqlite3_stmt* raw = nullptr;
+  Check(sqlite3_prepare_v3(db_.get(), sql.c_str(), -1, SQLITE_PREPARE_PERSISTENT, &raw, nullptr),
+        "preparing " + sql);
+  return StatementPtr(raw);
+}
+
+void Store::Impl::Initialize() {
+  if (sqlite3_db_readonly(db_.get(), "main") == 1) ThrowInputError({path_}, "store is read-only");
+  Check(sqlite3_busy_timeout(db_.get(), kBusyTimeoutMs), "setting the busy timeout");
+  const Layout layout = Inspect();
+
+  // WAL: readers never block the writer, and a killed writer's uncommitted frames are
+  // discarded on the next open. The mode is stored in the file.
+  {
+    const StatementPtr s = Prepare("PRAGMA journal_mode = WAL");
+    const char* doing = "switching to WAL";
+    if (!Step(s.get(), doing)) Fail(doing);
+    const std::string mode = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0));
+    if (mode != "wal") {
+      throw std::runtime_error(path_ + ": " + doing + ": journal mode stayed '" + mode + "'");
+    }
+  }
+  // FULL syncs the WAL at each commit. We commit once per stage, so that costs milliseconds
+  // against stages that take seconds, and buys that a stage or run recorded as complete also
+  // survives power loss (NORMAL keeps atomicity but may lose the last commits).
+  Exec("PRAGMA synchronous = FULL", "setting synchronous");
+  Exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
+
+  if (layout == Layout::kEmpty) {
+    const char* doing = "creating the schema";
+    // IMMEDIATE takes the write lock up front, where the busy timeout applies; a deferred
+    // transaction that upgrades later can fail with SQLITE_BUSY regardless of the timeout.
+    Exec("BEGIN IMMEDIATE", doing);
+    const RollbackGuard guard(db_.get());
+    // Another process may have created it since the check above.
+    if (Inspect() == Layout::kEmpty) Exec(SchemaSql(), doing);
+    Exec("COMMIT", doing);
+  }
+
+  insert_run_ = Prepare(
+      "INSERT INTO runs (kind, task_file, gripper_file, seed, settings_json) "
+      "VALUES (?, ?, ?, ?, ?)");
+  finish_run_ = Prepare(std::string("UPDATE runs SET status = 'complete', finished_at = ") + kNow +
+                        " WHERE id = ? AND status = 'running'");
+  select_status_ = Prepare("SELECT status FROM runs WHERE id = ?");
+  insert_stage_ = Prepare("INSERT INTO stages (run_id, name, count, seconds) VALUES (?, ?, ?, ?)");
+  select_stages_ =
+      Prepare("SELECT name, count, seconds FROM stages WHERE run_id = ? ORDER BY rowid");
+  insert_grasp_ =
+      Prepare(std::string("INSERT INTO grasps (run_id, database, grasp_id, ") + kGraspValueColumns +
+              ") VALUES (" + Placeholders(3 + kNumGraspValues) + ")");
+  select_grasps_ = Prepare(std::string("SELECT grasp_id, ") + kGraspValueColumns +
+                           " FROM grasps WHERE run_id = ? AND database = ? ORDER BY grasp_id");
+  insert_episode_ = Prepare(
+      "INSERT INTO episodes (run_id, grasp_id, outcome, reason, epsilon, interference, slip) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?)");
+  select_episodes_ = Prepare(
+      "SELECT grasp_id, outcome, reason, epsilon, interference, slip FROM episodes "
+      "WHERE run_id = ? ORDER BY grasp_id");
+}
+
+void Store::Impl::WriteStage(std::int64_t run, std::string_view name, std::size_t count,
+                             double seconds,
+                             const std::function<void(const std::string& doing)>& write_rows) {
+  const std::string doing =
+      "writing stage '" + std::string(name) + "' of run " + std::to_string(run);
+  Exec("BEGIN IMMEDIATE", doing);  // see Initialize()
+  const RollbackGuard guard(db_.get());
+  {
+    // First, so that a duplicate stage fails before any row is written.
+    const Use s(insert_stage_);
+    Bind(s.get(), 1, run, doing);
+    Bind(s.get(), 2, name, doing);
+    Bind(s.get(), 3, static_cast<std::int64_t>(count), doing);
+    Bind(s.get(), 4, seconds, doing);
+    Step(s.get(), doing);
+  }
+  write_rows(doing);
+  Exec("COMMIT", doing);
+}
+
+Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Store::~Store() = default;
+
+std::unique_ptr<Store> Store::Open(const std::string& path) {
+  sqlite3* raw = nullptr;
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  // Owned even on failure: SQLite requires closing a handle that failed to open.
+  std::unique_ptr<sqlite3, ConnectionCloser> db(raw);
+  if (rc != SQLITE_OK) {
+    ThrowInputError({path}, std::string("cannot open store: ") +
+                                (raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
+  }
+  auto impl = std::make_unique<Impl>(path, std::move(db));
+  impl->Initialize();
+  return std::unique_ptr<Store>(new Store(std::move(impl)));
+}
+
+std::int64_t Store::BeginRun(const RunInfo& info) {
+  GE_DEMAND(Contains(kRunKinds, info.kind));
+  const std::string doing = "beginning a run of kind '" + info.kind + "'";
+  const Use s(impl_->insert_run_);
+  impl_->Bind(s.get(), 1, info.kind, doing);
+  impl_->Bind(s.get(), 2, info.task_file, doing);
+  impl_->Bind(s.get(), 3, info.gripper_file, doing);
+  impl_->Bind(s.get(), 4, static_cast<std::int64_t>(info.seed), doing);
+  impl_->Bind(s.get(), 5, info.settings_json, doing);
+  impl_->Step(s.get(), doing);
+  return sqlite3_last_insert_rowid(impl_->db_.get());
+}
+
+void Store::FinishRun(std::int64_t run) {
+  const std::string doing = "finishing run " + std::to_string(run);
+  const Use s(impl_->finish_run_);
+  impl_->Bind(s.get(), 1, run, doing);
+  impl_->Step(s.get(), doing);
+  if (sqlite3_changes(impl_->db_.get()) != 1) {
+    throw std::runtime_error(impl_->path_ + ": " + doing + ": no running run with that id");
+  }
+}
+
+RunStatus Store::Status(std::int64_t run) const {
+  const std::string doing = "reading the status of run " + std::to_string(run);
+  const Use s(impl_->select_status_);
+  impl_->Bind(s.get(), 1, run, doing);
+  if (!impl_->Step(s.get(), doing)) {
+    throw std::runtime_error(impl_->path_ + ": " + doing + ": no run with that id");
+  }
+  const std::string status = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0));
+  return status == "complete" ? RunStatus::kComplete : RunStatus::kRunning;
+}
+
+void Store::WriteGraspStage(std::int64_t run, std::string_view database,
+                            const std::vector<GraspRecord>& grasps, double seconds) {
+  GE_DEMAND(Contains(kGraspDatabases, database));
+  impl_->WriteStage(run, database, grasps.size(), seconds, [&](const std::string& doing) {
+    const Use s(impl_->insert_grasp_);
+    // Bindings survive sqlite3_reset, so the stage's key is bound once.
+    impl_->Bind(s.get(), 1, run, doing);
+    impl_->Bind(s.get(), 2, database, doing);
+    for (const GraspRecord& g : grasps) {
+      impl_->Bind(s.get(), 3, g.id, doing);
+      const GraspValues values = ToValues(g);
+      for (int i = 0; i < kNumGraspValues; ++i) impl_->Bind(s.get(), 4 + i, values[i], doing);
+      impl_->Step(s.get(), doing);
+      sqlite3_reset(s.get());
+    }
+  });
+}
+
+void Store::WriteEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& episodes,
+                          double seconds) {
+  impl_->WriteStage(run, kEpisodesStage, episodes.size(), seconds, [&](const std::string& doing) {
+    const Use s(impl_->insert_episode_);
+    impl_->Bind(s.get(), 1, run, doing);
+    for (const EpisodeRecord& e : episodes) {
+      impl_->Bind(s.get(), 2, e.grasp_id, doing);
+      impl_->Bind(s.get(), 3, ToString(e.outcome), doing);
+      impl_->Bind(s.get(), 4, ToString(e.reason), doing);
+      impl_->Bind(s.get(), 5, e.epsilon, doing);
+      impl_->Bind(s.get(), 6, e.interference, doing);
+      impl_->Bind(s.get(), 7, e.slip, doing);
+      impl_->Step(s.get(), doing);
+      sqlite3_reset(s.get());
+    }
+  });
+}
+
+std::vector<GraspRecord> Store::ReadGrasps(std::int64_t run, std::string_view database) const {
+  GE_DEMAND(Contains(kGraspDatabases, database));
+  const std::string doing =
+      "reading database '" + std::string(database) + "' of run " + std::to_string(run);
+  const Use s(impl_->select_grasps_);
+  impl_->Bind(s.get(), 1, run, doing);
+  impl_->Bind(s.get(), 2, database, doing);
+  std::vector<GraspRecord> grasps;
+  while (impl_->Step(s.get(), doing)) {
+    GraspValues values;
+    for (int i = 0; i < kNumGraspValues; ++i) values[i] = sqlite3_column_double(s.get(), 1 + i);
+    grasps.push_back(FromValues(sqlite3_column_int64(s.get(), 0), values));
+  }
+  return grasps;
+}
+
+namespace {
+
+std::string_view ColumnText(sqlite3_stmt* s, int i) {
+  const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
+  return {text != nullptr ? text : "", static_cast<std::size_t>(sqlite3_column_bytes(s, i))};
+}
+
+double ColumnFigure(sqlite3_stmt* s, int i) {
+  return sqlite3_column_type(s, i) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
+                                                  : sqlite3_column_double(s, i);
+}
+
+// The schema's CHECK constraints admit only ToString() names, so a miss means the file
+// was edited by hand.
+template <typename Enum, std::size_t N>
+Enum Parse(const std::array<Enum, N>& values, std::string_view text, const std::string& where) {
+  for (Enum v : values) {
+    if (ToString(v) == text) return v;
+  }
+  throw std::runtime_error(where + ": unknown value '" + std::string(text) + "'");
+}
+
+}  // namespace
+
+std::vector<EpisodeRecord> Store::ReadEpisodes(std::int64_t run) const {
+  const std::string doing = "reading the episodes of run " + std::to_string(run);
+  const Use s(impl_->select_episodes_);
+  impl_->Bind(s.get(), 1, run, doing);
+  std::vector<EpisodeRecord> episodes;
+  const std::string where = impl_->path_ + ": " + doing;
+  while (impl_->Step(s.get(), doing)) {
+    EpisodeRecord e;
+    e.grasp_id = sqlite3_column_int64(s.get(), 0);
+    e.outcome = Parse(kOutcomes, ColumnText(s.get(), 1), where);
+    e.reason = Parse(kReasons, ColumnText(s.get(), 2), where);
+    e.epsilon = ColumnFigure(s.get(), 3);
+    e.interference = ColumnFigure(s.get(), 4);
+    e.slip = ColumnFigure(s.get(), 5);
+    episodes.push_back(e);
+  }
+  return episodes;
+}
+
+std::vector<StageInfo> Store::Stages(std::int64_t run) const {
+  const std::string doing = "reading the stages of run " + std::to_string(run);
+  const Use s(impl_->select_stages_);
+  impl_->Bind(s.get(), 1, run, doing);
+  std::vector<StageInfo> stages;
+  while (impl_->Step(s.get(), doing)) {
+    stages.push_back({std::string(ColumnText(s.get(), 0)), sqlite3_column_int64(s.get(), 1),
+                      sqlite3_column_double(s.get(), 2)});
+  }
+  return stages;
+}
+
+}  // namespace ge::store

@@ -1,0 +1,338 @@
+#include "ge/store/store.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "ge/core/error.h"
+
+namespace ge::store {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+using ::testing::ThrowsMessage;
+
+constexpr double kPoseTolerance = 1e-12;
+
+const RunInfo kRun{"evaluate", "tasks/belt.yaml", "grippers/a.yaml", 42, R"({"n": 10000})"};
+
+// n grasps with ids 1, 3, 5, …; random contacts and rotations, plus the identity and a
+// half turn (quaternion w = 0) so that both ends of the w >= 0 convention are covered.
+std::vector<GraspRecord> MakeGrasps(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  const auto random_vector = [&] { return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)); };
+  std::vector<GraspRecord> grasps(n);
+  for (int i = 0; i < n; ++i) {
+    GraspRecord& g = grasps[i];
+    g.id = 2 * i + 1;
+    g.p_O1 = 0.05 * random_vector();
+    g.p_O2 = 0.05 * random_vector();
+    g.n_O1 = random_vector().normalized();
+    g.n_O2 = random_vector().normalized();
+    g.width = (g.p_O1 - g.p_O2).norm();
+    Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+    if (i == 0) q = Eigen::Quaterniond::Identity();
+    if (i == 1) q = Eigen::AngleAxisd(EIGEN_PI, Eigen::Vector3d(1, 2, 3).normalized());
+    g.X_OG.linear() = q.normalized().toRotationMatrix();
+    g.X_OG.translation() = 0.1 * random_vector();
+  }
+  return grasps;
+}
+
+void ExpectSameGrasps(const std::vector<GraspRecord>& actual,
+                      const std::vector<GraspRecord>& expected) {
+  ASSERT_EQ(actual.size(), expected.size());
+  for (std::size_t i = 0; i < actual.size(); ++i) {
+    const GraspRecord& a = actual[i];
+    const GraspRecord& e = expected[i];
+    SCOPED_TRACE("grasp " + std::to_string(e.id));
+    EXPECT_EQ(a.id, e.id);
+    EXPECT_EQ(a.p_O1, e.p_O1);
+    EXPECT_EQ(a.n_O1, e.n_O1);
+    EXPECT_EQ(a.p_O2, e.p_O2);
+    EXPECT_EQ(a.n_O2, e.n_O2);
+    EXPECT_EQ(a.width, e.width);
+    EXPECT_LE((a.X_OG.matrix() - e.X_OG.matrix()).cwiseAbs().maxCoeff(), kPoseTolerance);
+  }
+}
+
+MATCHER_P2(IsStage, name, count, "") { return arg.name == name && arg.count == count; }
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Overwrites a big-endian 32-bit field of the SQLite header (user_version is at byte 60,
+// application_id at 68), making the file look like another application's or version's.
+void PatchHeader(const std::string& path, int offset, std::uint32_t value) {
+  std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+  file.seekp(offset);
+  for (int shift = 24; shift >= 0; shift -= 8) file.put(static_cast<char>(value >> shift));
+  ASSERT_TRUE(file.good());
+}
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string dir = ::testing::TempDir() + "ge_store_XXXXXX";
+    ASSERT_NE(mkdtemp(dir.data()), nullptr);
+    dir_ = dir;
+    path_ = (dir_ / "study.sqlite").string();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::filesystem::path dir_;
+  std::string path_;
+};
+
+TEST_F(StoreTest, RoundTripsGraspsInIdOrder) {
+  const std::vector<GraspRecord> grasps = MakeGrasps(200, 1);
+  std::vector<GraspRecord> shuffled = grasps;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(2));
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  store->WriteGraspStage(run, "samples", shuffled, 1.5);
+
+  ExpectSameGrasps(store->ReadGrasps(run, "samples"), grasps);
+  EXPECT_THAT(store->ReadGrasps(run, "targets"), IsEmpty());
+  const std::vector<StageInfo> stages = store->Stages(run);
+  ASSERT_THAT(stages, ElementsAre(IsStage("samples", 200)));
+  EXPECT_EQ(stages[0].seconds, 1.5);
+}
+
+TEST_F(StoreTest, RoundTripsEveryOutcomeAndReason) {
+  const std::array<Outcome, 4> outcomes{Outcome::kSuccess, Outcome::kInterference,
+                                        Outcome::kFailure, Outcome::kUnstable};
+  const std::array<FailureReason, 8> reasons{
+      FailureReason::kNone,        FailureReason::kMissed,    FailureReason::kDropped,
+      FailureReason::kSlipped,     FailureReason::kLowWrench, FailureReason::kFixedCollision,
+      FailureReason::kUnreachable, FailureReason::kUnstable};
+  std::vector<EpisodeRecord> episodes;
+  for (Outcome outcome : outcomes) {
+    for (FailureReason reason : reasons) {
+      const auto id = static_cast<std::int64_t>(episodes.size());
+      const auto x = static_cast<double>(id);
+      episodes.push_back({id, outcome, reason, 0.01 * x, 0.5 + x, 1e-3 * x});
+    }
+  }
+  episodes[3].epsilon = std::numeric_limits<double>::quiet_NaN();  // blown-up physics
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  store->WriteEpisodes(run, episodes, 2.0);
+
+  const std::vector<EpisodeRecord> read = store->ReadEpisodes(run);
+  ASSERT_EQ(read.size(), episodes.size());
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    SCOPED_TRACE("episode " + std::to_string(i));
+    EXPECT_EQ(read[i].grasp_id, episodes[i].grasp_id);
+    EXPECT_EQ(read[i].outcome, episodes[i].outcome);
+    EXPECT_EQ(read[i].reason, episodes[i].reason);
+    if (i == 3) {
+      EXPECT_TRUE(std::isnan(read[i].epsilon));
+    } else {
+      EXPECT_EQ(read[i].epsilon, episodes[i].epsilon);
+    }
+    EXPECT_EQ(read[i].interference, episodes[i].interference);
+    EXPECT_EQ(read[i].slip, episodes[i].slip);
+  }
+  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("episodes", 32)));
+}
+
+TEST_F(StoreTest, WritesTenThousandGrasps) {
+  const std::vector<GraspRecord> grasps = MakeGrasps(10'000, 3);
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  const std::clock_t cpu_start = std::clock();
+  const auto start = std::chrono::steady_clock::now();
+  store->WriteGraspStage(run, "samples", grasps, 0);
+  const std::chrono::duration<double, std::milli> elapsed =
+      std::chrono::steady_clock::now() - start;
+  const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  // Reported, not asserted: wall time depends on the machine and its load.
+  std::cout << "[ timing ] 10000 grasps written in " << elapsed.count() << " ms (" << cpu_ms
+            << " ms CPU)\n";
+  RecordProperty("write_10000_grasps_ms", std::to_string(elapsed.count()));
+  EXPECT_EQ(store->ReadGrasps(run, "samples").size(), 10'000u);
+}
+
+TEST_F(StoreTest, SecondWriteOfAStageThrowsAndKeepsTheFirst) {
+  const std::vector<GraspRecord> first = MakeGrasps(100, 4);
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  store->WriteGraspStage(run, "targets", first, 1.0);
+
+  EXPECT_THAT([&] { store->WriteGraspStage(run, "targets", MakeGrasps(300, 5), 2.0); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr(path_ + ": writing stage 'targets' of run 1: "),
+                        HasSubstr("UNIQUE constraint failed: stages.run_id, stages.name"))));
+  ExpectSameGrasps(store->ReadGrasps(run, "targets"), first);
+  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("targets", 100)));
+}
+
+TEST_F(StoreTest, WriteFailingHalfwayLeavesNoTrace) {
+  std::vector<GraspRecord> grasps = MakeGrasps(1000, 6);
+  grasps.push_back(grasps[500]);  // a duplicate id fails the insert after 1000 rows
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+
+  EXPECT_THAT([&] { store->WriteGraspStage(run, "samples", grasps, 1.0); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("UNIQUE constraint failed: grasps")));
+  EXPECT_THAT(store->Stages(run), IsEmpty());
+  EXPECT_THAT(store->ReadGrasps(run, "samples"), IsEmpty());
+
+  grasps.pop_back();
+  store->WriteGraspStage(run, "samples", grasps, 1.0);
+  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("samples", 1000)));
+}
+
+// A writer killed with SIGKILL in the middle of a large stage: after reopening, the stage
+// it had committed is whole and the one it was writing is absent.
+TEST_F(StoreTest, KilledWriterLeavesNoPartialStage) {
+  int pipe_fds[2];
+  ASSERT_EQ(pipe(pipe_fds), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    close(pipe_fds[0]);
+    try {
+      auto store = Store::Open(path_);
+      const std::int64_t run = store->BeginRun(kRun);
+      store->WriteGraspStage(run, "samples", MakeGrasps(1000, 7), 1.0);
+      const std::vector<GraspRecord> big = MakeGrasps(200'000, 8);  // ~1 s to write
+      if (write(pipe_fds[1], &run, sizeof(run)) != sizeof(run)) _exit(2);
+      store->WriteGraspStage(run, "targets", big, 1.0);
+    } catch (...) {
+      _exit(3);
+    }
+    _exit(0);  // finished before the kill: the test did not interrupt a write
+  }
+  close(pipe_fds[1]);
+  std::int64_t run = 0;
+  ASSERT_EQ(read(pipe_fds[0], &run, sizeof(run)), static_cast<ssize_t>(sizeof(run)));
+  close(pipe_fds[0]);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ASSERT_EQ(kill(child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "status " << status;
+
+  auto store = Store::Open(path_);
+  EXPECT_EQ(store->Status(run), RunStatus::kRunning);
+  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("samples", 1000)));
+  ExpectSameGrasps(store->ReadGrasps(run, "samples"), MakeGrasps(1000, 7));
+  EXPECT_THAT(store->ReadGrasps(run, "targets"), IsEmpty());
+  // The run resumes where it stopped.
+  store->WriteGraspStage(run, "targets", MakeGrasps(10, 9), 1.0);
+  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("samples", 1000), IsStage("targets", 10)));
+}
+
+TEST_F(StoreTest, ReopenKeepsData) {
+  const std::vector<GraspRecord> grasps = MakeGrasps(50, 10);
+  std::int64_t run = 0;
+  {
+    auto store = Store::Open(path_);
+    run = store->BeginRun(kRun);
+    store->WriteGraspStage(run, "filtered_samples", grasps, 3.0);
+    store->FinishRun(run);
+  }
+  auto store = Store::Open(path_);
+  EXPECT_EQ(store->Status(run), RunStatus::kComplete);
+  ExpectSameGrasps(store->ReadGrasps(run, "filtered_samples"), grasps);
+  EXPECT_EQ(store->BeginRun(kRun), run + 1);
+}
+
+TEST_F(StoreTest, RunGoesFromRunningToComplete) {
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  EXPECT_EQ(store->Status(run), RunStatus::kRunning);
+  store->FinishRun(run);
+  EXPECT_EQ(store->Status(run), RunStatus::kComplete);
+
+  EXPECT_THAT([&] { store->FinishRun(run); },
+              ThrowsMessage<std::runtime_error>(
+                  HasSubstr(path_ + ": finishing run 1: no running run with that id")));
+  EXPECT_THAT([&] { store->WriteEpisodes(run, {}, 0); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("the run is missing or not running")));
+  EXPECT_THAT([&] { store->Status(99); },
+              ThrowsMessage<std::runtime_error>(HasSubstr(": no run with that id")));
+}
+
+TEST_F(StoreTest, SqliteErrorsNameTheFile) {
+  auto store = Store::Open(path_);
+  RunInfo info = kRun;
+  info.settings_json = "{not json";
+  EXPECT_THAT([&] { store->BeginRun(info); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr(path_ + ": beginning a run of kind 'evaluate': "),
+                        HasSubstr("CHECK constraint failed: json_valid(settings_json)"))));
+  EXPECT_THAT(
+      [&] { store->WriteGraspStage(7, "samples", {}, 0); },
+      ThrowsMessage<std::runtime_error>(HasSubstr(
+          path_ + ": writing stage 'samples' of run 7: the run is missing or not running")));
+}
+
+TEST_F(StoreTest, RejectsNonSqliteFile) {
+  { std::ofstream(path_) << "solid cube\n  facet normal 0 0 1\n"; }
+  const std::string before = ReadBytes(path_);
+  EXPECT_THAT([&] { Store::Open(path_); },
+              ThrowsMessage<InputError>(
+                  HasSubstr(path_ + ": not a gripper-eval store: file is not a database")));
+  EXPECT_EQ(ReadBytes(path_), before);
+}
+
+TEST_F(StoreTest, RejectsForeignSqliteFile) {
+  Store::Open(path_);
+  PatchHeader(path_, 68, 0x12345678);
+  const std::string before = ReadBytes(path_);
+  EXPECT_THAT([&] { Store::Open(path_); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  path_ + ": not a gripper-eval store: application_id 0x12345678, expected")));
+  EXPECT_EQ(ReadBytes(path_), before);
+}
+
+TEST_F(StoreTest, RejectsOtherSchemaVersion) {
+  Store::Open(path_);
+  PatchHeader(path_, 60, 2);
+  EXPECT_THAT([&] { Store::Open(path_); },
+              ThrowsMessage<InputError>(
+                  HasSubstr(path_ + ": store schema version 2, but this build reads version 1")));
+}
+
+TEST_F(StoreTest, RejectsMissingDirectory) {
+  const std::string path = (dir_ / "no_such_dir" / "study.sqlite").string();
+  EXPECT_THAT([&] { Store::Open(path); },
+              ThrowsMessage<InputError>(HasSubstr(path + ": cannot open store: ")));
+}
+
+using StoreDeathTest = StoreTest;
+
+TEST_F(StoreDeathTest, UnknownDatabaseNameIsABug) {
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  EXPECT_DEATH(store->WriteGraspStage(run, "successes", {}, 0), "internal invariant failed");
+  EXPECT_DEATH(store->ReadGrasps(run, "successes"), "internal invariant failed");
+}
+
+}  // namespace
+}  // namespace ge::store
