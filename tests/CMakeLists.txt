@@ -3,3 +3,4 @@ target_link_libraries(ge_e2e_test PRIVATE ge::pipeline ge::store ge::collision n
 target_include_directories(ge_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)
 target_compile_definitions(ge_e2e_test PRIVATE GE_BINARY="$<TARGET_FILE:gripper-eval>")
 add_dependencies(ge_e2e_test gripper-eval)
+add_test(NAME header_dependencies COMMAND ${PROJECT_SOURCE_DIR}/tests/check_header_deps.sh)
