@@ -2,7 +2,6 @@
 
 #include "ge/collision/ray_caster.h"
 #include "ge/core/error.h"
-#include "ge/core/jaw_mesh.h"
 #include "ge/core/mass_properties.h"
 
 namespace ge::grasp {
@@ -29,48 +28,29 @@ Eigen::Vector3d PointInside(const TriangleMesh& mesh) {
   return centroid;
 }
 
+// A plain box jaw collides as an fcl box, several times faster than the same box as a mesh.
+bool IsPlainBox(const GripperDesign& g) {
+  return !g.jaw_mesh && g.jaw.chamfer_depth == 0 && g.jaw.cutout.type == CutoutType::kNone;
+}
+
 }  // namespace
-
-Eigen::Isometry3d X_GJ1(const GripperDesign& g, double opening) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(0, opening / 2, g.tcp_offset);
-  return X;
-}
-
-Eigen::Isometry3d X_GJ2(const GripperDesign& g, double opening) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X.translation() = Eigen::Vector3d(0, -opening / 2, g.tcp_offset);
-  return X;
-}
-
-Eigen::Vector3d BaseSize(const GripperDesign& g) {
-  return {g.base.width, g.max_opening + 2 * g.JawDepth(), g.base.height};
-}
-
-Eigen::Isometry3d X_GBase(const GripperDesign& g) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(0, 0, g.tcp_offset - g.JawLength() - g.base.height / 2);
-  return X;
-}
-
-TriangleMesh JawMesh(const GripperDesign& g) {
-  return g.jaw_mesh ? *g.jaw_mesh : MakeJawMesh(g.jaw);
-}
 
 GripperGeometry::GripperGeometry(const GripperDesign& design)
     : GripperGeometry(design, JawMesh(design)) {}
 
 GripperGeometry::GripperGeometry(const GripperDesign& design, const TriangleMesh& jaw)
     : design_(design),
-      jaw_(collision::Shape::FromMesh(jaw)),
+      jaw_(IsPlainBox(design) ? collision::Shape::FromBox(jaw.Bounds().sizes())
+                              : collision::Shape::FromMesh(jaw)),
+      X_JShape_(IsPlainBox(design) ? Eigen::Translation3d(jaw.Bounds().center())
+                                   : Eigen::Translation3d(Eigen::Vector3d::Zero())),
       base_(collision::Shape::FromBox(BaseSize(design))),
       p_J_inside_(PointInside(jaw)) {}
 
 std::vector<collision::PlacedShape> GripperGeometry::Place(const Eigen::Isometry3d& X_WG,
                                                            double opening) const {
-  return {{jaw_, X_WG * X_GJ1(design_, opening)},
-          {jaw_, X_WG * X_GJ2(design_, opening)},
+  return {{jaw_, X_WG * X_GJ1(design_, opening) * X_JShape_},
+          {jaw_, X_WG * X_GJ2(design_, opening) * X_JShape_},
           {base_, X_WG * X_GBase(design_)}};
 }
 

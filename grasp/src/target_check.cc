@@ -7,10 +7,6 @@
 
 namespace ge::grasp {
 
-double TargetOpening(const GripperDesign& g, double width, double clearance) {
-  return std::min(width + clearance, g.max_opening);
-}
-
 class TargetChecker::Impl {
  public:
   Impl(const ObjectModel& object, const GripperGeometry& gripper, double clearance)

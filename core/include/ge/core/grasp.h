@@ -20,6 +20,14 @@ struct GraspRecord {
   Eigen::Isometry3d X_OG{Eigen::Isometry3d::Identity()};
 };
 
+/// One point contact on the object, in the object frame O: what the simulation reports and
+/// the wrench quality consumes.
+struct Contact {
+  Eigen::Vector3d p{Eigen::Vector3d::Zero()};  // contact point (m)
+  Eigen::Vector3d n{Eigen::Vector3d::Zero()};  // unit normal into the object (finger push)
+  double mu{0};                                // Coulomb friction coefficient, >= 0
+};
+
 /// How a simulated grasp ended (SPEC §2.5).
 enum class Outcome { kSuccess, kInterference, kFailure, kUnstable };
 

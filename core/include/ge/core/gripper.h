@@ -65,4 +65,19 @@ struct GripperDesign {
   double JawDepth() const;
 };
 
+/// Pose of jaw 1 (+y) and jaw 2 (-y) in the gripper frame for an opening (m) between the
+/// inner faces.
+Eigen::Isometry3d X_GJ1(const GripperDesign& g, double opening);
+Eigen::Isometry3d X_GJ2(const GripperDesign& g, double opening);
+/// Pose of the base box's centre, and its size.
+Eigen::Isometry3d X_GBase(const GripperDesign& g);
+Eigen::Vector3d BaseSize(const GripperDesign& g);
+
+/// Opening (m) of the gripper placed for a grasp: the width plus the clearance, capped at
+/// the gripper's maximum.
+double TargetOpening(const GripperDesign& g, double width, double clearance);
+
+/// The jaw surface in its frame J: the given mesh, or the one generated from the parameters.
+TriangleMesh JawMesh(const GripperDesign& g);
+
 }  // namespace ge

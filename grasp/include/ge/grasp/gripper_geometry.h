@@ -7,17 +7,6 @@
 
 namespace ge::grasp {
 
-/// Pose of jaw 1 (+y) and jaw 2 (-y) in the gripper frame for an opening (m) between the
-/// inner faces; see ge/core/gripper.h for the frames.
-Eigen::Isometry3d X_GJ1(const GripperDesign& g, double opening);
-Eigen::Isometry3d X_GJ2(const GripperDesign& g, double opening);
-/// Pose of the base box's centre, and its size.
-Eigen::Isometry3d X_GBase(const GripperDesign& g);
-Eigen::Vector3d BaseSize(const GripperDesign& g);
-
-/// The jaw surface in its frame J: the given mesh, or the one generated from the parameters.
-TriangleMesh JawMesh(const GripperDesign& g);
-
 /// A gripper's collision geometry, built once per design and shared by all threads.
 class GripperGeometry {
  public:
@@ -35,6 +24,7 @@ class GripperGeometry {
 
   GripperDesign design_;
   collision::Shape jaw_;
+  Eigen::Isometry3d X_JShape_;  // the jaw shape's own frame in J (a box is centred)
   collision::Shape base_;
   Eigen::Vector3d p_J_inside_;  // a point inside the jaw, J frame
 };

@@ -8,10 +8,6 @@
 
 namespace ge::grasp {
 
-/// Opening (m) of the real gripper placed for a grasp: the width plus the clearance,
-/// capped at the gripper's maximum.
-double TargetOpening(const GripperDesign& g, double width, double clearance);
-
 /// Checks placements of the open gripper against one part, in the part's frame.
 class TargetChecker {
  public:
