@@ -1,4 +1,5 @@
-add_executable(gripper-eval src/main.cc src/sample_command.cc src/output.cc)
+add_executable(gripper-eval src/main.cc src/sample_command.cc src/evaluate_command.cc
+                            src/run_options.cc src/output.cc)
 target_include_directories(gripper-eval PRIVATE src)
 target_link_libraries(gripper-eval PRIVATE ge::pipeline ge::store CLI11::CLI11
                                            nlohmann_json::nlohmann_json)

@@ -16,3 +16,12 @@ endif()
 if(GE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# Bullet ships variables only (CMake's own FindBullet): wrap them in one imported target.
+# The single-precision libraries; never mix in the -float64 ones.
+find_package(Bullet REQUIRED)
+find_library(GE_HACD_LIBRARY NAMES HACD REQUIRED)
+add_library(ge_bullet INTERFACE IMPORTED)
+target_include_directories(ge_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS}
+                                                     ${BULLET_INCLUDE_DIRS}/HACD)
+target_link_libraries(ge_bullet INTERFACE ${GE_HACD_LIBRARY} ${BULLET_LIBRARIES})

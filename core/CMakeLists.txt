@@ -3,6 +3,7 @@ add_library(ge_core
   src/geometry.cc
   src/grasp.cc
   src/random.cc
+  src/reference.cc
   src/parallel.cc
   src/jaw_mesh.cc
   src/gripper.cc
@@ -21,6 +22,7 @@ ge_add_test(ge_core_test
   test/error_test.cc
   test/geometry_test.cc
   test/random_test.cc
+  test/reference_test.cc
   test/parallel_test.cc
   test/jaw_mesh_test.cc
   test/mesh_test.cc

@@ -9,7 +9,8 @@ declare -A allowed=(
   [grasp]="ge/core/|ge/collision/|ge/grasp/"
   [metrics]="ge/core/|ge/metrics/"
   [store]="ge/core/|ge/store/"
-  [pipeline]="ge/core/|ge/collision/|ge/grasp/|ge/metrics/|ge/store/|ge/pipeline/"
+  [sim]="ge/core/|ge/sim/"
+  [pipeline]="ge/core/|ge/collision/|ge/grasp/|ge/metrics/|ge/sim/|ge/store/|ge/pipeline/"
 )
 status=0
 for module in "${!allowed[@]}"; do
@@ -18,7 +19,7 @@ for module in "${!allowed[@]}"; do
     file=${line%%:*}
     include=$(sed -E 's/.*#include [<"]([^>"]+)[>"].*/\1/' <<<"$line")
     case "$include" in
-      fcl/*|bullet/*|btBulletDynamicsCommon.h|ompl/*|pcl/*|opencv2/*|sqlite3.h|libqhull*|yaml-cpp/*|assimp/*|nanoflann.hpp)
+      fcl/*|bullet/*|bt*.h|Bullet*|hacd*|ompl/*|pcl/*|opencv2/*|sqlite3.h|libqhull*|yaml-cpp/*|assimp/*|nanoflann.hpp)
         echo "$file: engine header $include in a public header"; status=1 ;;
       ge/*)
         grep -qE "^(${allowed[$module]})" <<<"$include" ||

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", GE_VERSION);
   ge::app::AddSampleCommand(&app);
+  ge::app::AddEvaluateCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

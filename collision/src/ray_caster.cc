@@ -111,6 +111,7 @@ void RayCaster::CastAll(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
 }
 
 bool RayCaster::Contains(const Eigen::Vector3d& p) const {
+  if (nodes_.empty() || !nodes_[0].box.contains(p)) return false;
   // An irrational-looking direction makes passing exactly through an edge unlikely.
   const Eigen::Vector3d d = Eigen::Vector3d(0.5773, 0.5774, 0.5773503).normalized();
   std::vector<RayHit> hits;

@@ -16,6 +16,15 @@ TEST(ParallelForTest, VisitsEveryItemOnce) {
   }
 }
 
+TEST(ParallelForTest, WorkerIndicesStayInRange) {
+  std::vector<int> worker_of(500, -1);
+  ParallelFor(0, 500, 3, [&](int worker, std::int64_t i) { worker_of[i] = worker; });
+  for (int w : worker_of) {
+    ASSERT_GE(w, 0);
+    ASSERT_LT(w, 3);
+  }
+}
+
 TEST(ParallelForTest, EmptyRangeDoesNothing) {
   int calls = 0;
   ParallelFor(5, 5, 4, [&](std::int64_t) { ++calls; });

@@ -10,6 +10,10 @@ namespace ge {
 void ParallelFor(std::int64_t begin, std::int64_t end, int threads,
                  const std::function<void(std::int64_t)>& body);
 
+/// The same, telling body which worker (0 .. threads-1) runs it: for per-thread scratch.
+void ParallelFor(std::int64_t begin, std::int64_t end, int threads,
+                 const std::function<void(int worker, std::int64_t)>& body);
+
 /// The machine's hardware threads (at least 1).
 int HardwareThreads();
 

@@ -1,0 +1,203 @@
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "ge/core/gripper_file.h"
+#include "ge/core/reference.h"
+#include "ge/pipeline/evaluation.h"
+#include "ge/sim/convex_decomposition.h"
+#include "ge/store/store.h"
+#include "output.h"
+#include "run_options.h"
+
+namespace ge::app {
+namespace {
+
+struct EvaluateOptions : RunOptions {
+  bool example{false};
+};
+
+nlohmann::ordered_json Optional(const std::optional<double>& x) {
+  return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json SimulationJson(const sim::SimParams& p, const metrics::WrenchParams& w) {
+  return {
+      {"engine", "Bullet 3.24, single precision"},
+      {"time_step_s", p.time_step},
+      {"solver_iterations", p.solver_iterations},
+      {"approach_distance_m", p.approach_distance},
+      {"approach_speed_m_s", p.approach_speed},
+      {"settle_time_s", p.settle_time},
+      {"lift_height_m", p.lift_height},
+      {"hold_time_s", p.hold_time},
+      {"shake", p.shake},
+      {"max_time_s", p.max_time},
+      {"slip_limit_m", p.slip_limit},
+      {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
+      {"wrench_model", "Ferrari-Canny epsilon (L1), up to 3 spread contact points per jaw patch, " +
+                           std::to_string(w.cone_edges) +
+                           "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
+                           "distance)"}};
+}
+
+struct Scored {
+  std::string gripper;
+  pipeline::Evaluation evaluation;
+};
+
+nlohmann::ordered_json ReportJson(const TaskSpec& task, const Scored& s,
+                                  const nlohmann::ordered_json& settings) {
+  const metrics::GripperMetrics& m = s.evaluation.metrics;
+  const metrics::MetricCounts& c = m.counts;
+  nlohmann::ordered_json counts = CountsJson(s.evaluation.databases);
+  counts["episodes"] = s.evaluation.episodes.size();
+  counts["success"] = c.num_success;
+  counts["interference"] = c.num_interference;
+  counts["failure"] = c.num_failure;
+  counts["unstable"] = c.num_unstable;
+  nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
+  for (const auto& [reason, n] : c.by_reason) reasons[std::string(ToString(reason))] = n;
+  counts["failure_reasons"] = reasons;
+  const double episodes = static_cast<double>(s.evaluation.episodes.size());
+  nlohmann::ordered_json object = ObjectJson(task.object);
+  object["collision_geometry"] = s.evaluation.object_geometry;
+  return {{"task", task.name},
+          {"gripper", s.gripper},
+          {"object", object},
+          {"settings", settings},
+          {"thresholds",
+           {{"w_min", task.thresholds.w_min},
+            {"i_max", task.thresholds.i_max},
+            {"translation_weight", task.thresholds.translation_weight},
+            {"rotation_weight", task.thresholds.rotation_weight}}},
+          {"counts", counts},
+          {"metrics",
+           {{"S", Optional(m.success_ratio)},
+            {"C", Optional(m.coverage)},
+            {"W", Optional(m.wrench)},
+            {"W20", Optional(m.wrench_top20)}}},
+          {"unstable_share", episodes > 0 ? c.num_unstable / episodes : 0.0},
+          {"simulated_steps", s.evaluation.simulated_steps},
+          {"timings_s", s.evaluation.seconds}};
+}
+
+std::string Cell(const std::optional<double>& x, const char* format) {
+  if (!x) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, format, *x);
+  return buffer;
+}
+
+std::string CsvRow(const TaskSpec& task, const Scored& s, std::uint64_t seed) {
+  const metrics::GripperMetrics& m = s.evaluation.metrics;
+  const metrics::MetricCounts& c = m.counts;
+  auto num = [](const std::optional<double>& x) {
+    if (!x) return std::string();
+    std::ostringstream out;
+    out.precision(17);
+    out << *x;
+    return out.str();
+  };
+  std::ostringstream row;
+  row << task.name << "," << s.gripper << "," << seed << "," << num(m.success_ratio) << ","
+      << num(m.coverage) << "," << num(m.wrench) << "," << num(m.wrench_top20) << ","
+      << s.evaluation.databases.filtered_samples.size() << "," << c.num_filtered_targets << ","
+      << c.num_success << "," << c.num_interference << "," << c.num_failure << "," << c.num_unstable
+      << "\n";
+  return row.str();
+}
+
+constexpr char kCsvHeader[] =
+    "task,gripper,seed,S,C,W,W20,filtered_samples,filtered_targets,success,interference,"
+    "failure,unstable\n";
+
+void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::uint64_t seed) {
+  std::printf("%s, seed %llu, %lld samples per gripper\n", task.name.c_str(),
+              static_cast<unsigned long long>(seed),
+              static_cast<long long>(task.sampling.num_samples));
+  std::printf("%-20s %6s %6s %8s %8s %8s %8s %8s %8s %8s\n", "gripper", "S", "C", "W", "W20",
+              "targets", "success", "interf.", "failure", "unstable");
+  for (const Scored& s : scored) {
+    const metrics::GripperMetrics& m = s.evaluation.metrics;
+    const metrics::MetricCounts& c = m.counts;
+    std::printf("%-20s %6s %6s %8s %8s %8lld %8lld %8lld %8lld %8lld\n", s.gripper.c_str(),
+                Cell(m.success_ratio, "%.3f").c_str(), Cell(m.coverage, "%.3f").c_str(),
+                Cell(m.wrench, "%.4f").c_str(), Cell(m.wrench_top20, "%.4f").c_str(),
+                static_cast<long long>(c.num_filtered_targets),
+                static_cast<long long>(c.num_success), static_cast<long long>(c.num_interference),
+                static_cast<long long>(c.num_failure), static_cast<long long>(c.num_unstable));
+  }
+}
+
+void RunEvaluate(const EvaluateOptions& options) {
+  if (options.example && (!options.task.empty() || !options.gripper.empty())) {
+    ThrowInputError({"command line"}, "--example takes no --task or --gripper");
+  }
+  if (!options.example &&
+      (options.task.empty() || options.gripper.empty() || options.out.empty())) {
+    ThrowInputError({"command line"}, "evaluate needs --task, --gripper and --out (or --example)");
+  }
+  const TaskSpec task = options.example
+                            ? ExampleTableTask(options.samples > 0 ? options.samples : 2000)
+                            : options.LoadTask();
+  const std::vector<GripperDesign> grippers =
+      options.example ? ReferenceGrippers()
+                      : std::vector<GripperDesign>{LoadGripperFile(options.gripper)};
+  const std::uint64_t seed = options.Seed(task);
+
+  pipeline::EvaluationOptions eval;
+  eval.seed = seed;
+  eval.threads = options.Threads();
+  eval.cache_dir = sim::DefaultCacheDir();
+  nlohmann::ordered_json settings = SamplingSettingsJson(options, task, seed);
+  settings["threads"] = eval.threads;
+  settings["simulation"] = SimulationJson(eval.sim, eval.wrench);
+
+  std::unique_ptr<store::Store> db;
+  const std::filesystem::path dir(options.out);
+  if (!options.out.empty()) {
+    PrepareOutputDir(dir, "report.json");
+    db = store::Store::Open((dir / "study.sqlite").string());
+  }
+  std::vector<Scored> scored;
+  for (const GripperDesign& gripper : grippers) {
+    const std::int64_t run =
+        db ? db->BeginRun({"evaluate", options.example ? "built-in" : options.task,
+                           options.example ? "built-in" : options.gripper, seed, settings.dump()})
+           : 0;
+    scored.push_back({gripper.name, pipeline::Evaluate(task, gripper, eval, db.get(), run)});
+    if (db) db->FinishRun(run);
+  }
+  PrintTable(task, scored, seed);
+  if (!db) return;
+  nlohmann::ordered_json reports = nlohmann::ordered_json::array();
+  std::string csv = kCsvHeader;
+  for (const Scored& s : scored) {
+    reports.push_back(ReportJson(task, s, settings));
+    csv += CsvRow(task, s, seed);
+  }
+  WriteFileAtomically(dir / "metrics.csv", csv);
+  // The report goes last: its presence says the run is complete.
+  WriteFileAtomically(dir / "report.json",
+                      (scored.size() == 1 ? reports[0] : reports).dump(2) + "\n");
+  std::printf("-> %s\n", (dir / "report.json").c_str());
+}
+
+}  // namespace
+
+void AddEvaluateCommand(CLI::App* app) {
+  auto options = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "evaluate",
+      "Sample, simulate and score a gripper on a task: S, C, W, W20 (SPEC §2), or with "
+      "--example the seven reference grippers on the built-in table scene");
+  options->AddInputs(cmd, /*required=*/false);
+  cmd->add_flag("--example", options->example,
+                "the built-in table scene (nine cylinders, top approach within 45 deg) with "
+                "the seven reference grippers; needs no files (default 2000 samples)");
+  cmd->callback([options] { RunEvaluate(*options); });
+}
+
+}  // namespace ge::app

@@ -1,0 +1,79 @@
+#include "run_options.h"
+
+#include "ge/core/gripper_file.h"
+#include "ge/core/parallel.h"
+
+namespace ge::app {
+
+void RunOptions::AddTuning(CLI::App* cmd) {
+  cmd->add_option("--seed", seed, "random seed (default: the task's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--samples", samples, "samples wanted (default: the task's sampling.n)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000}));
+  cmd->add_option("--threads", threads, "worker threads (default: all)")
+      ->check(CLI::PositiveNumber);
+}
+
+void RunOptions::AddInputs(CLI::App* cmd, bool required) {
+  cmd->add_option("--task", task, "task file (YAML)")->required(required);
+  cmd->add_option("--gripper", gripper, "gripper file (YAML)")->required(required);
+  cmd->add_option("--out", out, "output folder")->required(required);
+  AddTuning(cmd);
+}
+
+std::uint64_t RunOptions::Seed(const TaskSpec& t) const {
+  return seed >= 0 ? static_cast<std::uint64_t>(seed) : t.seed;
+}
+
+int RunOptions::Threads() const { return threads > 0 ? threads : HardwareThreads(); }
+
+TaskSpec RunOptions::LoadTask() const {
+  TaskSpec t = LoadTaskFile(task);
+  if (samples > 0) t.sampling.num_samples = samples;
+  return t;
+}
+
+nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
+                                            std::uint64_t seed) {
+  const Eigen::Vector3d& a = task.approach.direction;
+  return {{"task", options.task.empty() ? task.source : options.task},
+          {"gripper", options.gripper.empty() ? "built-in" : options.gripper},
+          {"seed", seed},
+          {"num_samples", task.sampling.num_samples},
+          {"normal_tolerance_deg", task.sampling.normal_tolerance * 180 / M_PI},
+          {"clearance_m", task.sampling.clearance},
+          {"approach_direction", {a.x(), a.y(), a.z()}},
+          {"cone_deg", task.approach.cone_angle * 180 / M_PI},
+          {"filter_distance_m", task.filter.distance},
+          {"filter_angle_deg", task.filter.angle * 180 / M_PI}};
+}
+
+nlohmann::ordered_json ObjectJson(const ObjectModel& object) {
+  const MeshReport& r = object.mesh_report;
+  return {{"name", object.name},
+          {"mesh", object.mesh_file.empty() ? "built-in" : object.mesh_file},
+          {"triangles", object.mesh.triangles.size()},
+          {"volume_m3", object.mass_properties.volume},
+          {"mass_kg", object.mass},
+          {"mesh_report",
+           {{"input_triangles", r.input_triangles},
+            {"degenerate_removed", r.degenerate_removed},
+            {"boundary_edges", r.boundary_edges},
+            {"holes_capped", r.holes_capped},
+            {"flipped_inside_out", r.flipped_inside_out}}}};
+}
+
+nlohmann::ordered_json CountsJson(const pipeline::GraspDatabases& db) {
+  const grasp::SamplerCounts& c = db.sampler;
+  return {{"draws", c.draws},
+          {"rejected_no_exit", c.no_exit},
+          {"rejected_not_opposed", c.not_opposed},
+          {"rejected_too_wide", c.too_wide},
+          {"cone_rejected", c.outside_cone},
+          {"samples", db.samples.size()},
+          {"targets", db.targets.size()},
+          {"filtered_samples", db.filtered_samples.size()},
+          {"filtered_targets", db.filtered_targets.size()}};
+}
+
+}  // namespace ge::app

@@ -1,0 +1,44 @@
+#include "ge/core/reference.h"
+
+#include "ge/core/gripper_file.h"
+#include "ge/core/jaw_mesh.h"
+#include "gtest/gtest.h"
+
+namespace ge {
+namespace {
+
+// data/grippers/ must say exactly what the built-in designs say.
+TEST(ReferenceTest, GripperFilesMatchTheBuiltInDesigns) {
+  for (const GripperDesign& code : ReferenceGrippers()) {
+    const GripperDesign file =
+        LoadGripperFile(std::string(GE_SOURCE_DIR) + "/data/grippers/" + code.name + ".yaml");
+    EXPECT_EQ(file.name, code.name);
+    EXPECT_NEAR(file.jaw.length, code.jaw.length, 1e-12) << code.name;
+    EXPECT_NEAR(file.jaw.width, code.jaw.width, 1e-12) << code.name;
+    EXPECT_NEAR(file.jaw.depth, code.jaw.depth, 1e-12) << code.name;
+    EXPECT_NEAR(file.jaw.chamfer_depth, code.jaw.chamfer_depth, 1e-12) << code.name;
+    EXPECT_NEAR(file.jaw.chamfer_angle, code.jaw.chamfer_angle, 1e-12) << code.name;
+    EXPECT_EQ(file.jaw.cutout.type, code.jaw.cutout.type) << code.name;
+    EXPECT_NEAR(file.jaw.cutout.depth, code.jaw.cutout.depth, 1e-12) << code.name;
+    EXPECT_NEAR(file.jaw.cutout.angle, code.jaw.cutout.angle, 1e-12) << code.name;
+    EXPECT_NEAR(file.jaw.cutout.position, code.jaw.cutout.position, 1e-12) << code.name;
+    EXPECT_NEAR(file.tcp_offset, code.tcp_offset, 1e-12) << code.name;
+    EXPECT_NEAR(file.max_opening, code.max_opening, 1e-12) << code.name;
+    EXPECT_NEAR(file.max_force, code.max_force, 1e-12) << code.name;
+    EXPECT_NEAR(file.friction, code.friction, 1e-12) << code.name;
+    EXPECT_TRUE(JawParamsProblem(code.jaw).empty()) << code.name;
+  }
+}
+
+TEST(ReferenceTest, TableSceneHasEightNeighboursAroundTheTarget) {
+  const TaskSpec task = ExampleTableTask(100);
+  EXPECT_EQ(task.neighbours.size(), 8u);
+  EXPECT_EQ(task.sampling.num_samples, 100);
+  for (const Neighbour& n : task.neighbours) {
+    const double d = n.X_WN.translation().head<2>().lpNorm<Eigen::Infinity>();
+    EXPECT_NEAR(d, 0.075, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace ge

@@ -1,0 +1,573 @@
+#include "ge/sim/grasp_sim.h"
+
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "ge/core/error.h"
+#include "ge/core/geometry.h"
+#include "ge/sim/convex_decomposition.h"
+
+namespace ge::sim {
+namespace {
+
+constexpr double kGravity = 9.81;       // m/s^2
+constexpr double kTouching = 0.002;     // m: manifold points this close count as contact
+constexpr double kCouplingGain = 20.0;  // 1/s: keeps the two jaws symmetric
+constexpr double kEnvironmentFriction = 0.5;
+constexpr int kMaxContactsPerJaw = 3;
+
+// Bullet's Debian build is single precision: values cross over as floats.
+btVector3 ToBt(const Eigen::Vector3d& v) {
+  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
+}
+Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform ToBt(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  return btTransform(
+      btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+      ToBt(X.translation()));
+}
+
+Eigen::Isometry3d FromBt(const btTransform& T) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& R = T.getBasis();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) X.linear()(i, j) = R[i][j];
+  }
+  X.translation() = FromBt(T.getOrigin());
+  return X;
+}
+
+// Bullet multiplies the two frictions of a contact; a pair of materials is better served by
+// their geometric mean, so that jaw 0.4 on part 0.4 grips with 0.4, and 0 on anything is 0.
+btScalar GeometricMeanFriction(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::sqrt(a->getFriction() * b->getFriction());
+}
+
+// A rigid body as Bullet wants it: convex hulls in the principal frame P at the com.
+struct BodySpec {
+  std::vector<std::vector<Eigen::Vector3d>> hulls_P;
+  Eigen::Isometry3d X_OP{Eigen::Isometry3d::Identity()};
+  double mass{0};
+  Eigen::Vector3d inertia_P{Eigen::Vector3d::Zero()};
+  double friction{0};
+};
+
+BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& parts) {
+  BodySpec spec;
+  spec.mass = object.mass;
+  spec.friction = object.friction;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(object.mass_properties.inertia);
+  Eigen::Matrix3d R = eig.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);
+  spec.X_OP.linear() = R;
+  spec.X_OP.translation() = object.mass_properties.com;
+  spec.inertia_P = eig.eigenvalues();
+  const Eigen::Isometry3d X_PO = spec.X_OP.inverse();
+  for (const std::vector<Eigen::Vector3d>& hull : parts.hulls) {
+    std::vector<Eigen::Vector3d>& out = spec.hulls_P.emplace_back();
+    for (const Eigen::Vector3d& p : hull) out.push_back(X_PO * p);
+  }
+  return spec;
+}
+
+std::unique_ptr<btCompoundShape> MakeCompound(
+    const std::vector<std::vector<Eigen::Vector3d>>& hulls, double margin,
+    std::vector<std::unique_ptr<btCollisionShape>>* owned) {
+  auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/true,
+                                                    static_cast<int>(hulls.size()));
+  for (const std::vector<Eigen::Vector3d>& hull : hulls) {
+    auto shape = std::make_unique<btConvexHullShape>();
+    for (const Eigen::Vector3d& p : hull) shape->addPoint(ToBt(p), false);
+    shape->recalcLocalAabb();
+    shape->setMargin(margin);
+    // Polyhedral features give whole contact patches instead of single points.
+    shape->initializePolyhedralFeatures();
+    btTransform identity;
+    identity.setIdentity();
+    compound->addChildShape(identity, shape.get());
+    owned->push_back(std::move(shape));
+  }
+  compound->setMargin(margin);
+  return compound;
+}
+
+}  // namespace
+
+void SimParams::ValidateOrThrow() const {
+  auto require = [](bool ok, const char* field, double value, const char* must) {
+    if (!ok) {
+      ThrowInputError({"simulation"},
+                      std::string(field) + " (" + std::to_string(value) + ") must " + must);
+    }
+  };
+  require(time_step > 0 && time_step <= 0.02, "time_step", time_step, "be in (0, 0.02] s");
+  require(solver_iterations >= 1, "solver_iterations", solver_iterations, "be at least 1");
+  require(approach_distance >= 0, "approach_distance", approach_distance, "be zero or more");
+  require(approach_speed > 0, "approach_speed", approach_speed, "be positive");
+  require(close_timeout > 0, "close_timeout", close_timeout, "be positive");
+  require(rest_speed > 0, "rest_speed", rest_speed, "be positive");
+  require(settle_time >= 0, "settle_time", settle_time, "be zero or more");
+  require(lift_height >= 0, "lift_height", lift_height, "be zero or more");
+  require(lift_speed > 0, "lift_speed", lift_speed, "be positive");
+  require(hold_time >= 0, "hold_time", hold_time, "be zero or more");
+  require(max_time > 0, "max_time", max_time, "be positive");
+  require(slip_limit > 0, "slip_limit", slip_limit, "be positive");
+  require(collision_margin > 0 && collision_margin < 0.01, "collision_margin", collision_margin,
+          "be in (0, 0.01) m");
+  require(jaw_mass > 0, "jaw_mass", jaw_mass, "be positive");
+}
+
+struct SimModel::Data {
+  SimParams params;
+  double clearance{0};
+  GripperDesign gripper;
+  Thresholds thresholds;
+  Environment environment;
+  BodySpec object;
+  Eigen::Isometry3d X_WO;
+  std::vector<BodySpec> neighbours;
+  std::vector<Eigen::Isometry3d> X_WN;
+  // The jaw body: a box, or convex hulls, in its frame C at the jaw's com.
+  bool jaw_is_box{false};
+  Eigen::Vector3d jaw_box_size{Eigen::Vector3d::Zero()};
+  std::vector<std::vector<Eigen::Vector3d>> jaw_hulls_C;
+  Eigen::Isometry3d X_JC{Eigen::Isometry3d::Identity()};
+  std::string object_report;
+};
+
+SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const SimParams& params,
+                   double clearance, const std::string& cache_dir)
+    : data_(std::make_unique<Data>()) {
+  params.ValidateOrThrow();
+  gCalculateCombinedFrictionCallback = &GeometricMeanFriction;
+  Data& d = *data_;
+  d.params = params;
+  d.clearance = clearance;
+  d.gripper = gripper;
+  d.thresholds = task.thresholds;
+  d.environment = task.environment;
+  const DecompositionParams decomposition;
+  const ConvexDecomposition object_parts =
+      DecomposeConvex(task.object.mesh, decomposition, cache_dir);
+  d.object = MakeBodySpec(task.object, object_parts);
+  d.X_WO = task.X_WO;
+  size_t hull_vertices = 0;
+  for (const auto& hull : object_parts.hulls) hull_vertices += hull.size();
+  d.object_report = object_parts.method + ": " + std::to_string(object_parts.hulls.size()) +
+                    " convex parts, " + std::to_string(hull_vertices) + " hull vertices";
+  for (const Neighbour& n : task.neighbours) {
+    d.neighbours.push_back(
+        MakeBodySpec(n.object, DecomposeConvex(n.object.mesh, decomposition, cache_dir)));
+    d.X_WN.push_back(n.X_WN);
+  }
+  const TriangleMesh jaw = JawMesh(gripper);
+  const Eigen::AlignedBox3d bounds = jaw.Bounds();
+  d.jaw_is_box = !gripper.jaw_mesh && gripper.jaw.chamfer_depth == 0 &&
+                 gripper.jaw.cutout.type == CutoutType::kNone;
+  if (d.jaw_is_box) {
+    d.jaw_box_size = bounds.sizes();
+    d.X_JC.translation() = bounds.center();
+  } else {
+    const Eigen::Vector3d com = ComputeMassProperties(jaw, 1.0).com;
+    d.X_JC.translation() = com;
+    for (const auto& hull : DecomposeConvex(jaw, decomposition, cache_dir).hulls) {
+      std::vector<Eigen::Vector3d>& out = d.jaw_hulls_C.emplace_back();
+      for (const Eigen::Vector3d& p : hull) out.push_back(p - com);
+    }
+  }
+}
+
+SimModel::~SimModel() = default;
+const SimParams& SimModel::params() const { return data_->params; }
+std::string SimModel::ObjectGeometryReport() const { return data_->object_report; }
+
+// ---------------------------------------------------------------------------------------
+
+class SimWorkspace::Impl {
+ public:
+  explicit Impl(const SimModel& model);
+  EpisodeOutcome Run(const GraspRecord& grasp);
+
+ private:
+  // One episode's world. Built afresh for every episode from the workspace's shapes.
+  struct World;
+
+  const SimModel::Data& m_;
+  std::vector<std::unique_ptr<btTriangleMesh>> triangle_meshes_;  // outlive their shapes
+  std::vector<std::unique_ptr<btCollisionShape>> owned_;
+  std::unique_ptr<btCompoundShape> object_shape_;
+  std::vector<std::unique_ptr<btCompoundShape>> neighbour_shapes_;
+  btCollisionShape* jaw_shape_{nullptr};
+  std::unique_ptr<btCompoundShape> base_shape_;
+  std::vector<btCollisionShape*> static_shapes_;
+  std::vector<btTransform> static_poses_;
+};
+
+SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
+  const double margin = m_.params.collision_margin;
+  object_shape_ = MakeCompound(m_.object.hulls_P, margin, &owned_);
+  for (const BodySpec& n : m_.neighbours) {
+    neighbour_shapes_.push_back(MakeCompound(n.hulls_P, margin, &owned_));
+  }
+  if (m_.jaw_is_box) {
+    auto box = std::make_unique<btBoxShape>(ToBt(0.5 * m_.jaw_box_size));
+    box->setMargin(margin);
+    jaw_shape_ = box.get();
+    owned_.push_back(std::move(box));
+  } else {
+    auto compound = MakeCompound(m_.jaw_hulls_C, margin, &owned_);
+    jaw_shape_ = compound.get();
+    owned_.push_back(std::move(compound));
+  }
+  // The base is a compound so that its body frame can be the gripper frame G itself.
+  auto base_box = std::make_unique<btBoxShape>(ToBt(0.5 * BaseSize(m_.gripper)));
+  base_box->setMargin(margin);
+  base_shape_ = std::make_unique<btCompoundShape>();
+  base_shape_->addChildShape(ToBt(X_GBase(m_.gripper)), base_box.get());
+  owned_.push_back(std::move(base_box));
+  for (const Plane& plane : m_.environment.planes) {
+    auto shape = std::make_unique<btStaticPlaneShape>(ToBt(plane.normal), plane.offset);
+    static_shapes_.push_back(shape.get());
+    static_poses_.push_back(btTransform::getIdentity());
+    owned_.push_back(std::move(shape));
+  }
+  for (const Box& box : m_.environment.boxes) {
+    auto shape = std::make_unique<btBoxShape>(ToBt(0.5 * box.size));
+    shape->setMargin(margin);
+    static_shapes_.push_back(shape.get());
+    static_poses_.push_back(ToBt(box.X_WB));
+    owned_.push_back(std::move(shape));
+  }
+  for (const StaticMesh& mesh : m_.environment.meshes) {
+    // Bullet keeps pointers into the index and vertex arrays of the interface.
+    auto triangles = std::make_unique<btTriangleMesh>();
+    for (const Eigen::Vector3i& f : mesh.mesh.triangles) {
+      triangles->addTriangle(ToBt(mesh.mesh.vertices[f[0]]), ToBt(mesh.mesh.vertices[f[1]]),
+                             ToBt(mesh.mesh.vertices[f[2]]));
+    }
+    auto shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
+    shape->setMargin(margin);
+    static_shapes_.push_back(shape.get());
+    static_poses_.push_back(ToBt(mesh.X_WM));
+    owned_.push_back(std::move(shape));
+    triangle_meshes_.push_back(std::move(triangles));
+  }
+}
+
+struct SimWorkspace::Impl::World {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::vector<std::unique_ptr<btDefaultMotionState>> states;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<std::unique_ptr<btSliderConstraint>> sliders;
+  std::vector<const btCollisionObject*> fixed;  // static environment
+  btRigidBody* object{nullptr};
+  std::vector<btRigidBody*> neighbours;
+  btRigidBody* base{nullptr};
+  btRigidBody* jaws[2]{nullptr, nullptr};
+
+  World(const SimParams& p) {
+    world.setGravity(btVector3(0, 0, -kGravity));
+    btContactSolverInfo& info = world.getSolverInfo();
+    info.m_numIterations = p.solver_iterations;
+    // With one friction direction an object squeezed between two jaws drops (NOTES-deps).
+    info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  }
+
+  ~World() {
+    for (auto& c : sliders) world.removeConstraint(c.get());
+    for (auto& b : bodies) world.removeRigidBody(b.get());
+  }
+
+  btRigidBody* Add(btCollisionShape* shape, const btTransform& X, double mass,
+                   const btVector3& inertia, double friction) {
+    states.push_back(std::make_unique<btDefaultMotionState>(X));
+    btRigidBody::btRigidBodyConstructionInfo info(mass, states.back().get(), shape, inertia);
+    info.m_friction = friction;
+    bodies.push_back(std::make_unique<btRigidBody>(info));
+    btRigidBody* body = bodies.back().get();
+    body->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(body);
+    return body;
+  }
+};
+
+namespace {
+
+// Closing travel state of the coupled jaws: each jaw's inner face distance from the TCP.
+double HalfOpening(const btSliderConstraint& slider) { return slider.getLinearPos(); }
+
+bool Finite(const btRigidBody& b) {
+  const btVector3& p = b.getCenterOfMassPosition();
+  const btVector3& v = b.getLinearVelocity();
+  const btVector3& w = b.getAngularVelocity();
+  return std::isfinite(p.x() + p.y() + p.z() + v.x() + v.y() + v.z() + w.x() + w.y() + w.z());
+}
+
+// The up to `k` points of a patch that span it most: farthest pair, then farthest from that
+// line. Fewer, spread points keep the wrench hull small without losing the patch's torque.
+std::vector<Contact> Spread(std::vector<Contact> points, int k) {
+  if (static_cast<int>(points.size()) <= k) return points;
+  std::vector<Contact> out;
+  auto farthest = [&](auto&& distance) {
+    size_t best = 0;
+    for (size_t i = 1; i < points.size(); ++i) {
+      if (distance(points[i]) > distance(points[best])) best = i;
+    }
+    out.push_back(points[best]);
+    points.erase(points.begin() + static_cast<long>(best));
+  };
+  const Eigen::Vector3d c = points[0].p;
+  farthest([&](const Contact& q) { return (q.p - c).norm(); });
+  farthest([&](const Contact& q) { return (q.p - out[0].p).norm(); });
+  const Eigen::Vector3d axis = (out[1].p - out[0].p).normalized();
+  farthest([&](const Contact& q) {
+    const Eigen::Vector3d r = q.p - out[0].p;
+    return (r - r.dot(axis) * axis).norm();
+  });
+  return out;
+}
+
+}  // namespace
+
+EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
+  const SimParams& p = m_.params;
+  const GripperDesign& g = m_.gripper;
+  EpisodeOutcome out;
+  EpisodeRecord& rec = out.record;
+  rec.grasp_id = grasp.id;
+  World w(p);
+
+  for (size_t i = 0; i < static_shapes_.size(); ++i) {
+    btRigidBody* body =
+        w.Add(static_shapes_[i], static_poses_[i], 0, btVector3(0, 0, 0), kEnvironmentFriction);
+    w.fixed.push_back(body);
+  }
+  const Eigen::Isometry3d X_WP0 = m_.X_WO * m_.object.X_OP;
+  w.object = w.Add(object_shape_.get(), ToBt(X_WP0), m_.object.mass, ToBt(m_.object.inertia_P),
+                   m_.object.friction);
+  std::vector<Eigen::Isometry3d> X_WN0;
+  for (size_t i = 0; i < m_.neighbours.size(); ++i) {
+    const BodySpec& n = m_.neighbours[i];
+    X_WN0.push_back(m_.X_WN[i] * n.X_OP);
+    w.neighbours.push_back(w.Add(neighbour_shapes_[i].get(), ToBt(X_WN0.back()), n.mass,
+                                 ToBt(n.inertia_P), n.friction));
+  }
+
+  // The gripper: a kinematic base in frame G, two jaws on sliders along its y axis.
+  const Eigen::Isometry3d X_WG = m_.X_WO * grasp.X_OG;
+  const Eigen::Vector3d z_W = X_WG.linear().col(2);
+  const Eigen::Isometry3d X_WGpre = Eigen::Translation3d(-p.approach_distance * z_W) * X_WG;
+  const double opening = TargetOpening(g, grasp.width, m_.clearance);
+  w.base = w.Add(base_shape_.get(), ToBt(X_WGpre), 0, btVector3(0, 0, 0), g.friction);
+  w.base->setCollisionFlags(w.base->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  btVector3 jaw_inertia(0, 0, 0);
+  jaw_shape_->calculateLocalInertia(p.jaw_mass, jaw_inertia);
+  for (int j = 0; j < 2; ++j) {
+    const Eigen::Isometry3d X_GJ = j == 0 ? X_GJ1(g, opening) : X_GJ2(g, opening);
+    w.jaws[j] =
+        w.Add(jaw_shape_, ToBt(X_WGpre * X_GJ * m_.X_JC), p.jaw_mass, jaw_inertia, g.friction);
+    // Slider frames: the slider axis is x of each frame. In the base, x points out of the
+    // jaw's side (+y of G for jaw 1, -y for jaw 2) from the TCP's plane; the slider
+    // position is then the jaw's half opening.
+    Eigen::Isometry3d frame_G = Eigen::Isometry3d::Identity();
+    const double side = j == 0 ? 1.0 : -1.0;
+    frame_G.linear() << 0, -side, 0, side, 0, 0, 0, 0, 1;
+    frame_G.translation() = Eigen::Vector3d(0, 0, g.tcp_offset);
+    const Eigen::Isometry3d X_CG = (X_GJ * m_.X_JC).inverse();
+    Eigen::Isometry3d frame_C = X_CG * frame_G;
+    frame_C.translation() = X_CG * Eigen::Vector3d(0, side * opening / 2, g.tcp_offset);
+    auto slider = std::make_unique<btSliderConstraint>(*w.base, *w.jaws[j], ToBt(frame_G),
+                                                       ToBt(frame_C), true);
+    slider->setLowerLinLimit(0);
+    slider->setUpperLinLimit(g.max_opening / 2);
+    slider->setLowerAngLimit(0);
+    slider->setUpperAngLimit(0);
+    slider->setPoweredLinMotor(true);
+    slider->setMaxLinMotorForce(g.max_force);
+    w.world.addConstraint(slider.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+    w.sliders.push_back(std::move(slider));
+  }
+
+  // --- Stepping, with the physics checks every step. ---------------------------------
+  const double dt = p.time_step;
+  const int max_steps = static_cast<int>(std::ceil(p.max_time / dt));
+  auto speed = [](const btRigidBody* b) { return b->getLinearVelocity().length(); };
+  auto touches = [&](const btCollisionObject* a, const btCollisionObject* b) {
+    for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
+      const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
+      if (!((m->getBody0() == a && m->getBody1() == b) ||
+            (m->getBody0() == b && m->getBody1() == a))) {
+        continue;
+      }
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        if (m->getContactPoint(k).getDistance() < kTouching) return true;
+      }
+    }
+    return false;
+  };
+  bool unstable = false;
+  bool hit_fixed = false;
+  auto step = [&](const Eigen::Isometry3d& X_WGt, double jaw_speed_cmd) {
+    // Coupled jaws: a common speed, and a correction that keeps them symmetric.
+    const double h0 = HalfOpening(*w.sliders[0]), h1 = HalfOpening(*w.sliders[1]);
+    const double mean = 0.5 * (h0 + h1);
+    w.sliders[0]->setTargetLinMotorVelocity(jaw_speed_cmd - kCouplingGain * (h0 - mean));
+    w.sliders[1]->setTargetLinMotorVelocity(jaw_speed_cmd - kCouplingGain * (h1 - mean));
+    w.base->getMotionState()->setWorldTransform(ToBt(X_WGt));
+    w.world.stepSimulation(dt, 0);
+    ++out.steps;
+    std::vector<const btRigidBody*> free_bodies{w.object, w.jaws[0], w.jaws[1]};
+    free_bodies.insert(free_bodies.end(), w.neighbours.begin(), w.neighbours.end());
+    for (const btRigidBody* b : free_bodies) {
+      if (!Finite(*b) || speed(b) > p.max_body_speed) unstable = true;
+    }
+    for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
+      const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
+      const bool gripper0 =
+          m->getBody0() == w.base || m->getBody0() == w.jaws[0] || m->getBody0() == w.jaws[1];
+      const bool gripper1 =
+          m->getBody1() == w.base || m->getBody1() == w.jaws[0] || m->getBody1() == w.jaws[1];
+      const bool fixed0 = std::count(w.fixed.begin(), w.fixed.end(), m->getBody0()) > 0;
+      const bool fixed1 = std::count(w.fixed.begin(), w.fixed.end(), m->getBody1()) > 0;
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        const double d = m->getContactPoint(k).getDistance();
+        if (d < -p.max_penetration) unstable = true;
+        if (d < 0 && ((gripper0 && fixed1) || (gripper1 && fixed0))) hit_fixed = true;
+      }
+    }
+    return !unstable && !hit_fixed;
+  };
+  auto finish = [&](Outcome outcome, FailureReason reason) {
+    rec.outcome = outcome;
+    rec.reason = reason;
+    out.simulated_time = out.steps * dt;
+    out.X_WO_end = FromBt(w.object->getWorldTransform()) * m_.object.X_OP.inverse();
+    return out;
+  };
+  auto stopped = [&]() -> std::optional<EpisodeOutcome> {
+    if (unstable) return finish(Outcome::kUnstable, FailureReason::kUnstable);
+    if (hit_fixed) return finish(Outcome::kFailure, FailureReason::kFixedCollision);
+    // Out of time: the part never came to rest in the jaws.
+    if (out.steps >= max_steps) return finish(Outcome::kFailure, FailureReason::kSlipped);
+    return std::nullopt;
+  };
+
+  // Approach with the jaws held open.
+  const int approach_steps =
+      std::max(1, static_cast<int>(std::ceil(p.approach_distance / p.approach_speed / dt)));
+  for (int i = 1; i <= approach_steps; ++i) {
+    const double f = static_cast<double>(i) / approach_steps;
+    const Eigen::Isometry3d X = Eigen::Translation3d((1 - f) * -p.approach_distance * z_W) * X_WG;
+    if (!step(X, 0.0)) return *stopped();
+  }
+  // Close until the jaws stall.
+  const int close_steps = static_cast<int>(std::ceil(p.close_timeout / dt));
+  int still = 0;
+  double last_sum = HalfOpening(*w.sliders[0]) + HalfOpening(*w.sliders[1]);
+  for (int i = 0; i < close_steps && still <= p.rest_steps; ++i) {
+    if (!step(X_WG, -g.max_speed)) return *stopped();
+    const double sum = HalfOpening(*w.sliders[0]) + HalfOpening(*w.sliders[1]);
+    const double rate = std::abs(sum - last_sum) / dt;
+    last_sum = sum;
+    // Not stalled before the jaws have had the time to get going.
+    still = (i > p.rest_steps && rate < p.rest_speed) ? still + 1 : 0;
+  }
+  if (!touches(w.jaws[0], w.object) || !touches(w.jaws[1], w.object)) {
+    return finish(Outcome::kFailure, FailureReason::kMissed);
+  }
+  // Squeeze until the part rests, then a while longer.
+  still = 0;
+  int settle_steps = static_cast<int>(std::ceil(p.settle_time / dt));
+  while (settle_steps > 0) {
+    if (!step(X_WG, -g.max_speed)) return *stopped();
+    if (still > p.rest_steps) {
+      --settle_steps;
+    } else {
+      still = speed(w.object) < p.rest_speed ? still + 1 : 0;
+    }
+    if (auto s = stopped()) return *s;
+  }
+  // Lift along world +z, then hold (and shake).
+  const Eigen::Isometry3d X_GO_start = X_WG.inverse() * FromBt(w.object->getWorldTransform());
+  const int lift_steps =
+      std::max(1, static_cast<int>(std::ceil(p.lift_height / p.lift_speed / dt)));
+  Eigen::Isometry3d X_WGt = X_WG;
+  for (int i = 1; i <= lift_steps; ++i) {
+    X_WGt = Eigen::Translation3d(Eigen::Vector3d(0, 0, p.lift_height * i / lift_steps)) * X_WG;
+    if (!step(X_WGt, -g.max_speed)) return *stopped();
+    if (auto s = stopped()) return *s;
+  }
+  const Eigen::Isometry3d X_WGlift = X_WGt;
+  const int hold_steps = static_cast<int>(std::ceil(p.hold_time / dt));
+  for (int i = 1; i <= hold_steps; ++i) {
+    X_WGt = X_WGlift;
+    if (p.shake) {
+      // +-2 cm along world x at 2 Hz: a pick-and-place transfer's jolts.
+      const double t = i * dt;
+      X_WGt =
+          Eigen::Translation3d(Eigen::Vector3d(0.02 * std::sin(2 * M_PI * 2 * t), 0, 0)) * X_WGlift;
+    }
+    if (!step(X_WGt, -g.max_speed)) return *stopped();
+    if (auto s = stopped()) return *s;
+  }
+
+  // --- Verdict. ------------------------------------------------------------------------
+  const Eigen::Isometry3d X_WP = FromBt(w.object->getWorldTransform());
+  const Eigen::Isometry3d X_GO_end = X_WGt.inverse() * X_WP;
+  rec.slip = (X_GO_end.translation() - X_GO_start.translation()).norm();
+  for (size_t i = 0; i < w.neighbours.size(); ++i) {
+    const Eigen::Isometry3d X_end = FromBt(w.neighbours[i]->getWorldTransform());
+    rec.interference +=
+        m_.thresholds.translation_weight * (X_end.translation() - X_WN0[i].translation()).norm() +
+        m_.thresholds.rotation_weight *
+            RotationAngle(X_WN0[i].linear().transpose() * X_end.linear());
+  }
+  const bool held = touches(w.jaws[0], w.object) && touches(w.jaws[1], w.object);
+  // The final contacts, in the object frame O, for the wrench quality.
+  const Eigen::Isometry3d X_OW = (X_WP * m_.object.X_OP.inverse()).inverse();
+  for (int j = 0; j < 2; ++j) {
+    std::vector<Contact> patch;
+    for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
+      const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
+      const bool object_first = m->getBody0() == w.object;
+      if (!((object_first && m->getBody1() == w.jaws[j]) ||
+            (m->getBody1() == w.object && m->getBody0() == w.jaws[j]))) {
+        continue;
+      }
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        const btManifoldPoint& c = m->getContactPoint(k);
+        if (c.getDistance() >= kTouching) continue;
+        // normalWorldOnB points from B to A: into the object when the object is A.
+        const Eigen::Vector3d n_W =
+            object_first ? FromBt(c.m_normalWorldOnB) : -FromBt(c.m_normalWorldOnB);
+        const Eigen::Vector3d p_W =
+            FromBt(object_first ? c.getPositionWorldOnA() : c.getPositionWorldOnB());
+        patch.push_back({X_OW * p_W, (X_OW.linear() * n_W).normalized(), c.m_combinedFriction});
+      }
+    }
+    for (const Contact& c : Spread(patch, kMaxContactsPerJaw)) out.contacts.push_back(c);
+  }
+  if (!held) return finish(Outcome::kFailure, FailureReason::kDropped);
+  if (rec.slip >= p.slip_limit) return finish(Outcome::kFailure, FailureReason::kSlipped);
+  if (rec.interference > m_.thresholds.i_max) {
+    return finish(Outcome::kInterference, FailureReason::kNone);
+  }
+  return finish(Outcome::kSuccess, FailureReason::kNone);
+}
+
+SimWorkspace::SimWorkspace(const SimModel& model) : impl_(std::make_unique<Impl>(model)) {}
+SimWorkspace::~SimWorkspace() = default;
+EpisodeOutcome SimWorkspace::Run(const GraspRecord& grasp) { return impl_->Run(grasp); }
+
+}  // namespace ge::sim

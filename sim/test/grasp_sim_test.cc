@@ -1,0 +1,85 @@
+#include "ge/sim/grasp_sim.h"
+
+#include <filesystem>
+
+#include "ge/metrics/wrench_quality.h"
+#include "gtest/gtest.h"
+
+namespace ge::sim {
+namespace {
+
+// A 40 x 40 x 60 mm box (1 kg) standing on a table (z = 0), approached from the top.
+TaskSpec TableTask(double part_friction) {
+  TaskSpec task;
+  TriangleMesh box = MakeBoxMesh({0.04, 0.04, 0.06});
+  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+  up.translation() = Eigen::Vector3d(0, 0, 0.03);
+  box.Transform(up);  // base on z = 0 of the part frame
+  task.object = MakeObjectModel("box", box, 1.0, part_friction);
+  task.environment.planes.push_back({Eigen::Vector3d::UnitZ(), 0.0});
+  return task;
+}
+
+GripperDesign Flat(double friction, double force) {
+  GripperDesign g;
+  g.name = "flat";
+  g.jaw.length = 0.1;
+  g.jaw.width = 0.025;
+  g.jaw.depth = 0.005;
+  g.friction = friction;
+  g.max_force = force;
+  return g;
+}
+
+// Across the x faces, 40 mm wide, TCP 40 mm up the box, approach straight down.
+GraspRecord TopGrasp() {
+  GraspRecord grasp;
+  grasp.id = 7;
+  grasp.p_O1 = {0.02, 0, 0.04};
+  grasp.p_O2 = {-0.02, 0, 0.04};
+  grasp.n_O1 = {1, 0, 0};
+  grasp.n_O2 = {-1, 0, 0};
+  grasp.width = 0.04;
+  grasp.X_OG.linear() << 0, 1, 0, 1, 0, 0, 0, 0, -1;  // x = y cross z, y = +x, z = down
+  grasp.X_OG.translation() = Eigen::Vector3d(0, 0, 0.04);
+  return grasp;
+}
+
+EpisodeOutcome Simulate(const TaskSpec& task, const GripperDesign& g) {
+  const SimModel model(task, g, SimParams{}, 0.01, "");
+  SimWorkspace ws(model);
+  return ws.Run(TopGrasp());
+}
+
+TEST(GraspSimTest, FlatJawsLiftABoxFromTheTable) {
+  const EpisodeOutcome out = Simulate(TableTask(0.5), Flat(0.5, 50));
+  EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << ToString(out.record.reason);
+  EXPECT_LT(out.record.slip, 0.01);
+  EXPECT_EQ(out.record.grasp_id, 7);
+  EXPECT_NEAR(out.X_WO_end.translation().z(), SimParams{}.lift_height, 0.01);
+  EXPECT_GE(out.contacts.size(), 4u);
+  EXPECT_LE(out.contacts.size(), 6u);
+  // The jaws' contacts lie on the box's x faces, pushing inwards.
+  for (const Contact& c : out.contacts) {
+    EXPECT_NEAR(std::abs(c.p.x()), 0.02, 0.003);
+    EXPECT_NEAR(std::abs(c.n.x()), 1.0, 0.05);
+    EXPECT_LT(c.n.x() * c.p.x(), 0);
+    EXPECT_NEAR(c.mu, 0.5, 1e-6);
+  }
+}
+
+TEST(GraspSimTest, FrictionlessJawsDropThePart) {
+  const EpisodeOutcome out = Simulate(TableTask(0.5), Flat(0.0, 50));
+  EXPECT_EQ(out.record.outcome, Outcome::kFailure);
+  EXPECT_TRUE(out.record.reason == FailureReason::kDropped ||
+              out.record.reason == FailureReason::kSlipped)
+      << ToString(out.record.reason);
+}
+
+TEST(GraspSimTest, HalfANewtonCannotHoldOneKilogram) {
+  const EpisodeOutcome out = Simulate(TableTask(0.5), Flat(0.5, 0.5));
+  EXPECT_EQ(out.record.outcome, Outcome::kFailure);
+}
+
+}  // namespace
+}  // namespace ge::sim
