@@ -1,8 +1,6 @@
 // End-to-end: `gripper-eval sample` on the real shared parts, then every stored record is
 // checked again from the store alone.
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,34 +17,16 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "temp_files.h"
+#include "tool_runner.h"
 
 namespace ge {
 namespace {
 
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int exit_code{-1};
-  std::string output;  // stdout and stderr
-};
-
-RunResult RunTool(const std::string& args) {
-  const std::string command = std::string(GE_BINARY) + " " + args + " 2>&1";
-  RunResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
+using testing::RunResult;
+using testing::RunTool;
 
 // Closest distance from p to triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
 double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,

@@ -30,6 +30,8 @@ std::string_view ToString(FailureReason reason) {
       return "low_wrench";
     case FailureReason::kFixedCollision:
       return "fixed_collision";
+    case FailureReason::kBlocked:
+      return "blocked";
     case FailureReason::kUnreachable:
       return "unreachable";
     case FailureReason::kUnstable:

@@ -252,7 +252,7 @@ std::vector<Points> RunHacd(const TriangleMesh& mesh, const DecompositionParams&
   const long* partition = hacd.GetPartition();
   if (num_clusters == 0 || partition == nullptr) return {};
 
-  // Each cluster's vertex indices, sorted so the order is independent of triangle order.
+  // Each cluster's vertex indices, deduplicated and in index order.
   std::vector<std::vector<int>> cluster_vertices(num_clusters);
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     const long c = partition[t];

@@ -20,6 +20,8 @@ constexpr double kTouching = 0.002;     // m: manifold points this close count a
 constexpr double kCouplingGain = 20.0;  // 1/s: keeps the two jaws symmetric
 constexpr double kEnvironmentFriction = 0.5;
 constexpr int kMaxContactsPerJaw = 3;
+constexpr int kDeepSteps = 3;
+constexpr int kCrashEcho = 12;  // steps
 
 // Bullet's Debian build is single precision: values cross over as floats.
 btVector3 ToBt(const Eigen::Vector3d& v) {
@@ -219,6 +221,8 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
   if (m_.jaw_is_box) {
     auto box = std::make_unique<btBoxShape>(ToBt(0.5 * m_.jaw_box_size));
     box->setMargin(margin);
+    // Both shapes of a pair need polyhedral features for patch contacts.
+    box->initializePolyhedralFeatures();
     jaw_shape_ = box.get();
     owned_.push_back(std::move(box));
   } else {
@@ -401,6 +405,8 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
 
   // --- Stepping, with the physics checks every step. ---------------------------------
   const double dt = p.time_step;
+  const int approach_steps =
+      std::max(1, static_cast<int>(std::ceil(p.approach_distance / p.approach_speed / dt)));
   const int max_steps = static_cast<int>(std::ceil(p.max_time / dt));
   auto speed = [](const btRigidBody* b) { return b->getLinearVelocity().length(); };
   auto touches = [&](const btCollisionObject* a, const btCollisionObject* b) {
@@ -418,6 +424,29 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   };
   bool unstable = false;
   bool hit_fixed = false;
+  bool blocked = false;
+  int deep_steps = 0;                // consecutive steps with a penetration deeper than the limit
+  const char* deep_since = nullptr;  // the phase in which that run of steps began
+  static constexpr const char* kApproach = "approach";
+  const char* phase = kApproach;
+  auto name = [&](const btCollisionObject* o) -> std::string {
+    if (o == w.object) return "the part";
+    if (o == w.base) return "the base";
+    if (o == w.jaws[0]) return "jaw 1";
+    if (o == w.jaws[1]) return "jaw 2";
+    for (size_t i = 0; i < w.neighbours.size(); ++i) {
+      if (o == w.neighbours[i]) return "neighbour " + std::to_string(i + 1);
+    }
+    return "a fixed obstacle";
+  };
+  // Keeps the first reason an episode had to stop, for the report.
+  auto flag = [&](bool* which, const std::string& what) {
+    if (out.note.empty()) {
+      out.note = what + " during the " + phase +
+                 " at t = " + std::to_string(out.steps * p.time_step) + " s";
+    }
+    *which = true;
+  };
   auto step = [&](const Eigen::Isometry3d& X_WGt, double jaw_speed_cmd) {
     // Coupled jaws: a common speed, and a correction that keeps them symmetric.
     const double h0 = HalfOpening(*w.sliders[0]), h1 = HalfOpening(*w.sliders[1]);
@@ -430,8 +459,13 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     std::vector<const btRigidBody*> free_bodies{w.object, w.jaws[0], w.jaws[1]};
     free_bodies.insert(free_bodies.end(), w.neighbours.begin(), w.neighbours.end());
     for (const btRigidBody* b : free_bodies) {
-      if (!Finite(*b) || speed(b) > p.max_body_speed) unstable = true;
+      if (!Finite(*b)) flag(&unstable, name(b) + " has a non-finite state");
+      if (speed(b) > p.max_body_speed) {
+        flag(&unstable, name(b) + " moves at " + std::to_string(speed(b)) + " m/s");
+      }
     }
+    double deepest = 0;
+    std::string deepest_pair;
     for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
       const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
       const bool gripper0 =
@@ -442,11 +476,32 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
       const bool fixed1 = std::count(w.fixed.begin(), w.fixed.end(), m->getBody1()) > 0;
       for (int k = 0; k < m->getNumContacts(); ++k) {
         const double d = m->getContactPoint(k).getDistance();
-        if (d < -p.max_penetration) unstable = true;
-        if (d < 0 && ((gripper0 && fixed1) || (gripper1 && fixed0))) hit_fixed = true;
+        if (d < deepest) {
+          deepest = d;
+          deepest_pair = name(m->getBody0()) + " and " + name(m->getBody1());
+        }
+        if (d < 0 && ((gripper0 && fixed1) || (gripper1 && fixed0))) {
+          flag(&hit_fixed,
+               name(gripper0 ? m->getBody0() : m->getBody1()) + " touches a fixed obstacle");
+        }
       }
     }
-    return !unstable && !hit_fixed;
+    // A jaw slamming onto an edge as the part slips out can overshoot for a step; a
+    // penetration the solver cannot undo within kDeepSteps steps is a blow-up.
+    deep_steps = deepest < -p.max_penetration ? deep_steps + 1 : 0;
+    // A crash shows in the contacts a few steps after the base stops: count those steps
+    // as the approach's.
+    if (deep_steps == 1) {
+      deep_since = out.steps <= approach_steps + kCrashEcho ? kApproach : phase;
+    }
+    if (deep_steps >= kDeepSteps) {
+      // In the approach only the kinematic gripper drives: a body it cannot push out of
+      // the way is an obstacle in its path, not a failure of the physics.
+      flag(deep_since == kApproach ? &blocked : &unstable,
+           "penetration of " + std::to_string(-deepest * 1000) + " mm between " + deepest_pair +
+               " for " + std::to_string(kDeepSteps) + " steps");
+    }
+    return !unstable && !hit_fixed && !blocked;
   };
   auto finish = [&](Outcome outcome, FailureReason reason) {
     rec.outcome = outcome;
@@ -458,20 +513,21 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   auto stopped = [&]() -> std::optional<EpisodeOutcome> {
     if (unstable) return finish(Outcome::kUnstable, FailureReason::kUnstable);
     if (hit_fixed) return finish(Outcome::kFailure, FailureReason::kFixedCollision);
+    if (blocked) return finish(Outcome::kFailure, FailureReason::kBlocked);
     // Out of time: the part never came to rest in the jaws.
     if (out.steps >= max_steps) return finish(Outcome::kFailure, FailureReason::kSlipped);
     return std::nullopt;
   };
 
   // Approach with the jaws held open.
-  const int approach_steps =
-      std::max(1, static_cast<int>(std::ceil(p.approach_distance / p.approach_speed / dt)));
+
   for (int i = 1; i <= approach_steps; ++i) {
     const double f = static_cast<double>(i) / approach_steps;
     const Eigen::Isometry3d X = Eigen::Translation3d((1 - f) * -p.approach_distance * z_W) * X_WG;
     if (!step(X, 0.0)) return *stopped();
   }
   // Close until the jaws stall.
+  phase = "closing";
   const int close_steps = static_cast<int>(std::ceil(p.close_timeout / dt));
   int still = 0;
   double last_sum = HalfOpening(*w.sliders[0]) + HalfOpening(*w.sliders[1]);
@@ -487,6 +543,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     return finish(Outcome::kFailure, FailureReason::kMissed);
   }
   // Squeeze until the part rests, then a while longer.
+  phase = "squeeze";
   still = 0;
   int settle_steps = static_cast<int>(std::ceil(p.settle_time / dt));
   while (settle_steps > 0) {
@@ -499,6 +556,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     if (auto s = stopped()) return *s;
   }
   // Lift along world +z, then hold (and shake).
+  phase = "lift";
   const Eigen::Isometry3d X_GO_start = X_WG.inverse() * FromBt(w.object->getWorldTransform());
   const int lift_steps =
       std::max(1, static_cast<int>(std::ceil(p.lift_height / p.lift_speed / dt)));
@@ -509,6 +567,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     if (auto s = stopped()) return *s;
   }
   const Eigen::Isometry3d X_WGlift = X_WGt;
+  phase = "hold";
   const int hold_steps = static_cast<int>(std::ceil(p.hold_time / dt));
   for (int i = 1; i <= hold_steps; ++i) {
     X_WGt = X_WGlift;

@@ -83,3 +83,58 @@ TEST(GraspSimTest, HalfANewtonCannotHoldOneKilogram) {
 
 }  // namespace
 }  // namespace ge::sim
+
+namespace ge::sim {
+namespace {
+
+// The flat jaw's face meets each x face of the box over y in [-12.5, 12.5] mm and z in
+// [20, 60] mm: the analytic grasp is that patch's four corners on both sides.
+TEST(GraspSimTest, EpsilonFromSimulatedContactsMatchesTheAnalyticPatch) {
+  const TaskSpec task = TableTask(0.5);
+  const EpisodeOutcome out = Simulate(task, Flat(0.5, 50));
+  ASSERT_EQ(out.record.outcome, Outcome::kSuccess);
+  std::vector<Contact> analytic;
+  for (double side : {1.0, -1.0}) {
+    for (double y : {-0.0125, 0.0125}) {
+      for (double z : {0.02, 0.06}) {
+        analytic.push_back({{0.02 * side, y, z}, {-side, 0, 0}, 0.5});
+      }
+    }
+  }
+  const metrics::WrenchParams params{6};
+  const Eigen::Vector3d& com = task.object.mass_properties.com;
+  const double r = task.object.torque_radius;
+  const double expected = metrics::FerrariCannyEpsilon(analytic, com, r, params);
+  const double simulated = metrics::FerrariCannyEpsilon(out.contacts, com, r, params);
+  ASSERT_GT(expected, 0);
+  EXPECT_NEAR(simulated, expected, 0.1 * expected);
+}
+
+TEST(GraspSimTest, SameGraspSameOutcomeWhateverRanBefore) {
+  const TaskSpec task = TableTask(0.5);
+  const SimModel model(task, Flat(0.5, 50), SimParams{}, 0.01, "");
+  SimWorkspace fresh(model), used(model);
+  GraspRecord other = TopGrasp();
+  other.X_OG.translation().z() = 0.05;
+  used.Run(other);
+  const EpisodeOutcome a = fresh.Run(TopGrasp());
+  const EpisodeOutcome b = used.Run(TopGrasp());
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.record.slip, b.record.slip);
+  EXPECT_TRUE(a.X_WO_end.isApprox(b.X_WO_end, 0));
+}
+
+TEST(GraspSimTest, ParamsValidateAndNameTheField) {
+  EXPECT_NO_THROW(SimParams{}.ValidateOrThrow());
+  SimParams p;
+  p.time_step = -1;
+  try {
+    p.ValidateOrThrow();
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("time_step"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ge::sim

@@ -25,10 +25,10 @@ constexpr int kBusyTimeoutMs = 60'000;
 
 constexpr std::array<Outcome, 4> kOutcomes{Outcome::kSuccess, Outcome::kInterference,
                                            Outcome::kFailure, Outcome::kUnstable};
-constexpr std::array<FailureReason, 8> kReasons{
-    FailureReason::kNone,        FailureReason::kMissed,    FailureReason::kDropped,
-    FailureReason::kSlipped,     FailureReason::kLowWrench, FailureReason::kFixedCollision,
-    FailureReason::kUnreachable, FailureReason::kUnstable};
+constexpr std::array<FailureReason, 9> kReasons{
+    FailureReason::kNone,    FailureReason::kMissed,      FailureReason::kDropped,
+    FailureReason::kSlipped, FailureReason::kLowWrench,   FailureReason::kFixedCollision,
+    FailureReason::kBlocked, FailureReason::kUnreachable, FailureReason::kUnstable};
 
 constexpr char kNow[] = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 

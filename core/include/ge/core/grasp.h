@@ -39,6 +39,7 @@ enum class FailureReason {
   kSlipped,         // still touched but moved more than the slip limit
   kLowWrench,       // held, but epsilon below w_min
   kFixedCollision,  // the gripper touched a fixed obstacle
+  kBlocked,         // the approaching gripper rammed a body it could not push aside
   kUnreachable,     // no approach path
   kUnstable,        // the physics blew up (NaN, energy jump, deep penetration)
 };

@@ -39,7 +39,8 @@ struct EpisodeOutcome {
   EpisodeRecord record;           // epsilon left 0: the metrics module computes it
   std::vector<Contact> contacts;  // final jaw-object contacts, object frame, <= 3 per jaw
   Eigen::Isometry3d X_WO_end{Eigen::Isometry3d::Identity()};  // the part's final pose
-  double simulated_time{0};                                   // s
+  std::string note;          // what ended the episode early, with its figures
+  double simulated_time{0};  // s
   int steps{0};
 };
 

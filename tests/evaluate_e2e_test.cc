@@ -1,0 +1,79 @@
+// End-to-end: `gripper-eval evaluate` on the built-in table scene and on a belt scene with
+// a real part, on small N.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gtest/gtest.h"
+#include "temp_files.h"
+#include "tool_runner.h"
+
+namespace ge {
+namespace {
+
+using testing::ReadFile;
+
+int RunCli(const std::string& args, std::string* output) {
+  const testing::RunResult result = testing::RunTool(args);
+  *output = result.output;
+  return result.exit_code;
+}
+
+// gripper -> the columns of its metrics.csv row
+std::map<std::string, std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::map<std::string, std::vector<std::string>> rows;
+  std::istringstream in(ReadFile(path));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    rows[cells.at(1)] = cells;
+  }
+  return rows;
+}
+
+TEST(EvaluateExample, PrintsTheTableAndClumsyLosesToFlat) {
+  testing::TempDir dir;
+  std::string out;
+  ASSERT_EQ(RunCli("evaluate --example --samples 100 --out " + dir.Path("ex"), &out), 0) << out;
+  EXPECT_NE(out.find("g_clumsy"), std::string::npos);  // the table is printed
+  const auto rows = ReadCsv(dir.Path("ex/metrics.csv"));
+  ASSERT_EQ(rows.size(), 7u);
+  const int kSuccess = 9;  // column of the success count
+  EXPECT_LT(std::stoi(rows.at("g_clumsy")[kSuccess]), std::stoi(rows.at("c_flat")[kSuccess]));
+  const nlohmann::json report = nlohmann::json::parse(ReadFile(dir.Path("ex/report.json")));
+  ASSERT_EQ(report.size(), 7u);
+  for (const auto& r : report) {
+    EXPECT_GT(r["counts"]["episodes"].get<int>(), 0) << r["gripper"];
+    EXPECT_TRUE(r["metrics"].contains("W20"));
+  }
+}
+
+TEST(EvaluateBelt, RotorCapSameForOneAndTwoThreads) {
+  testing::TempDir dir;
+  const std::string args =
+      "evaluate --task data/tasks/belt_rotorcap.yaml --gripper data/grippers/a_standard.yaml "
+      "--samples 300 --out ";
+  std::string out1, out2;
+  ASSERT_EQ(RunCli(args + dir.Path("one") + " --threads 1", &out1), 0) << out1;
+  ASSERT_EQ(RunCli(args + dir.Path("two") + " --threads 2", &out2), 0) << out2;
+  EXPECT_EQ(ReadFile(dir.Path("one/metrics.csv")), ReadFile(dir.Path("two/metrics.csv")));
+  const nlohmann::json report = nlohmann::json::parse(ReadFile(dir.Path("one/report.json")));
+  EXPECT_EQ(report["gripper"], "a_standard");
+  EXPECT_GT(report["counts"]["episodes"].get<int>(), 0);
+  EXPECT_EQ(report["counts"]["episodes"].get<int>(),
+            report["counts"]["filtered_targets"].get<int>());
+  EXPECT_FALSE(report["metrics"]["S"].is_null());
+}
+
+TEST(EvaluateBadInput, ExampleTakesNoFiles) {
+  std::string out;
+  EXPECT_EQ(RunCli("evaluate --example --task x.yaml", &out), 2);
+  EXPECT_NE(out.find("--example"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace ge
