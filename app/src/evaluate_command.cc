@@ -140,7 +140,7 @@ void RunEvaluate(const EvaluateOptions& options) {
     ThrowInputError({"command line"}, "evaluate needs --task, --gripper and --out (or --example)");
   }
   const TaskSpec task = options.example
-                            ? ExampleTableTask(options.samples > 0 ? options.samples : 2000)
+                            ? ExampleTableTask(options.samples > 0 ? options.samples : 500)
                             : options.LoadTask();
   const std::vector<GripperDesign> grippers =
       options.example ? ReferenceGrippers()
@@ -196,7 +196,7 @@ void AddEvaluateCommand(CLI::App* app) {
   options->AddInputs(cmd, /*required=*/false);
   cmd->add_flag("--example", options->example,
                 "the built-in table scene (nine cylinders, top approach within 45 deg) with "
-                "the seven reference grippers; needs no files (default 2000 samples)");
+                "the seven reference grippers; needs no files (default 500 samples)");
   cmd->callback([options] { RunEvaluate(*options); });
 }
 
