@@ -1,0 +1,158 @@
+// Episodes per second per core: (a) the bare-engine floor, a close-and-lift written
+// directly against Bullet with nothing else, and (b) the pipeline's sim stage running the
+// same episode on the same part (a 40 x 40 x 60 mm, 1 kg box on a table, flat jaws, top
+// approach), with every check and verdict. Prints the ratio b / a.
+//   build/bench/ge_bench_sim
+
+#include <btBulletDynamicsCommon.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "ge/sim/grasp_sim.h"
+
+namespace {
+
+constexpr double kDt = 1.0 / 240;
+bool held_ = false;  // did the floor's episode lift the part
+
+// (a) The same phases and settings as SimParams' defaults: approach 0.3 m at 1 m/s, close
+// at 0.1 m/s under 50 N, squeeze 1.5 s after rest, lift 0.1 m at 0.2 m/s, hold 0.5 s.
+int BareEpisode() {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81));
+  world.getSolverInfo().m_numIterations = 20;
+  world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+
+  btStaticPlaneShape plane(btVector3(0, 0, 1), 0);
+  btBoxShape part(btVector3(0.02f, 0.02f, 0.03f));
+  btBoxShape jaw(btVector3(0.0125f, 0.0025f, 0.05f));
+  btBoxShape palm(btVector3(0.02f, 0.055f, 0.015f));
+  for (btBoxShape* s : {&part, &jaw, &palm}) {
+    s->setMargin(0.001f);
+    s->initializePolyhedralFeatures();
+  }
+  std::vector<std::unique_ptr<btDefaultMotionState>> states;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  auto add = [&](btCollisionShape* shape, const btVector3& at, double mass) {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(static_cast<btScalar>(mass), inertia);
+    states.push_back(
+        std::make_unique<btDefaultMotionState>(btTransform(btQuaternion::getIdentity(), at)));
+    btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass), states.back().get(),
+                                                  shape, inertia);
+    info.m_friction = 0.5f;
+    bodies.push_back(std::make_unique<btRigidBody>(info));
+    bodies.back()->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(bodies.back().get());
+    return bodies.back().get();
+  };
+  add(&plane, btVector3(0, 0, 0), 0);
+  btRigidBody* box = add(&part, btVector3(0, 0, 0.03f), 1.0);
+  const btScalar top = 0.04f + 0.3f;  // TCP height at the pre-approach pose
+  btRigidBody* base = add(&palm, btVector3(0, 0, top + 0.095f), 0);
+  base->setCollisionFlags(base->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  btRigidBody* jaws[2];
+  std::vector<std::unique_ptr<btSliderConstraint>> sliders;
+  for (int j = 0; j < 2; ++j) {
+    const btScalar side = j == 0 ? 1 : -1;
+    jaws[j] = add(&jaw, btVector3(side * 0.0275f, 0, top + 0.03f), 0.1);
+    btTransform in_base(btQuaternion(btVector3(0, 0, 1), side > 0 ? 0 : SIMD_PI),
+                        btVector3(0, 0, -0.095f + 0.0f));
+    btTransform in_jaw(btQuaternion(btVector3(0, 0, 1), side > 0 ? 0 : SIMD_PI),
+                       btVector3(-0.0275f, 0, -0.03f));
+    auto slider = std::make_unique<btSliderConstraint>(*base, *jaws[j], in_base, in_jaw, true);
+    slider->setLowerLinLimit(0);
+    slider->setUpperLinLimit(0.05f);
+    slider->setLowerAngLimit(0);
+    slider->setUpperAngLimit(0);
+    slider->setPoweredLinMotor(true);
+    slider->setMaxLinMotorForce(50);
+    world.addConstraint(slider.get(), true);
+    sliders.push_back(std::move(slider));
+  }
+  int steps = 0;
+  auto step = [&](btScalar z, btScalar jaw_speed) {
+    for (auto& s : sliders) s->setTargetLinMotorVelocity(jaw_speed);
+    base->getMotionState()->setWorldTransform(
+        btTransform(btQuaternion::getIdentity(), btVector3(0, 0, z + 0.095f)));
+    world.stepSimulation(static_cast<btScalar>(kDt), 0);
+    ++steps;
+  };
+  const int approach = 72, close = 60, squeeze = 360, lift = 120, hold = 120;
+  for (int i = 1; i <= approach; ++i) step(top - 0.3f * i / approach, 0);
+  for (int i = 0; i < close + squeeze; ++i) step(0.04f, -0.1f);
+  for (int i = 1; i <= lift; ++i) step(0.04f + 0.1f * i / lift, -0.1f);
+  for (int i = 0; i < hold; ++i) step(0.14f, -0.1f);
+  for (auto& s : sliders) world.removeConstraint(s.get());
+  for (auto& b : bodies) world.removeRigidBody(b.get());
+  held_ = box->getCenterOfMassPosition().z() > 0.1f;
+  return steps;
+}
+
+ge::TaskSpec BoxTask() {
+  ge::TaskSpec task;
+  ge::TriangleMesh box = ge::MakeBoxMesh({0.04, 0.04, 0.06});
+  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+  up.translation() = Eigen::Vector3d(0, 0, 0.03);
+  box.Transform(up);
+  task.object = ge::MakeObjectModel("box", box, 1.0, 0.5);
+  task.environment.planes.push_back({Eigen::Vector3d::UnitZ(), 0.0});
+  return task;
+}
+
+ge::GripperDesign Flat() {
+  ge::GripperDesign g;
+  g.jaw.length = 0.1;
+  g.jaw.width = 0.025;
+  g.jaw.depth = 0.005;
+  g.friction = 0.5;
+  return g;
+}
+
+ge::GraspRecord TopGrasp() {
+  ge::GraspRecord grasp;
+  grasp.width = 0.04;
+  grasp.X_OG.linear() << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  grasp.X_OG.translation() = Eigen::Vector3d(0, 0, 0.04);
+  return grasp;
+}
+
+template <typename F>
+double EpisodesPerSecond(F episode, int n) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) episode();
+  return n / std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int main() {
+  constexpr int kEpisodes = 60;
+  int floor_steps = 0;
+  const double floor = EpisodesPerSecond([&] { floor_steps = BareEpisode(); }, kEpisodes);
+  const ge::TaskSpec task = BoxTask();
+  const ge::sim::SimModel model(task, Flat(), ge::sim::SimParams{}, 0.01, "");
+  ge::sim::SimWorkspace ws(model);
+  int steps = 0;
+  ge::Outcome outcome = ge::Outcome::kFailure;
+  const double pipeline = EpisodesPerSecond(
+      [&] {
+        const ge::sim::EpisodeOutcome out = ws.Run(TopGrasp());
+        steps = out.steps;
+        outcome = out.record.outcome;
+      },
+      kEpisodes);
+  std::printf("(a) bare Bullet floor:    %7.1f episodes/s per core (%d steps each, %s)\n", floor,
+              floor_steps, held_ ? "held" : "dropped");
+  std::printf("(b) pipeline sim stage:   %7.1f episodes/s per core (%d steps each, %s)\n", pipeline,
+              steps, std::string(ge::ToString(outcome)).c_str());
+  std::printf("ratio b/a: %.2f\n", pipeline / floor);
+  return 0;
+}
