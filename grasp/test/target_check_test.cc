@@ -1,16 +1,12 @@
 #include "ge/grasp/target_check.h"
 
+#include "ge/core/reference.h"
 #include "gtest/gtest.h"
 
 namespace ge::grasp {
 namespace {
 
-GripperDesign Standard() {
-  GripperDesign g;
-  g.tcp_offset = 0.02;
-  g.max_opening = 0.1;
-  return g;
-}
+GripperDesign Standard() { return ReferenceGrippers()[0]; }  // a: 100 x 20 x 25 mm
 
 // A grasp across a 40 mm cube's x faces, approaching along `z_O`.
 GraspRecord CubeGrasp(const Eigen::Vector3d& z_O) {

@@ -333,6 +333,20 @@ TEST(DecomposeConvexTest, FallsBackToOneHullWhenHacdGivesNothing) {
   EXPECT_EQ(d.hulls[0].size(), 8u);
 }
 
+// Every hull within 1 mm of the mesh's bounds; a second call comes from the cache with the
+// same hulls. Records the figures for the test report.
+void ExpectBoundedAndCached(const ConvexDecomposition& first, const TriangleMesh& mesh,
+                            const DecompositionParams& params, const TempDir& dir) {
+  ExpectInsideBounds(first, mesh, 0.001);
+  const ConvexDecomposition cached = DecomposeConvex(mesh, params, dir.path());
+  EXPECT_TRUE(cached.from_cache);
+  EXPECT_EQ(cached.hulls, first.hulls);
+  ::testing::Test::RecordProperty("hulls", static_cast<int>(first.hulls.size()));
+  ::testing::Test::RecordProperty("vertices", TotalVertices(first));
+  ::testing::Test::RecordProperty("first_call_ms", static_cast<int>(1000 * first.seconds));
+  ::testing::Test::RecordProperty("cached_call_us", static_cast<int>(1e6 * cached.seconds));
+}
+
 TEST(DecomposeConvexTest, RotorCapHullsStayInBoundsUnderTheVertexLimit) {
   const TriangleMesh cap = LoadAsciiStl(MeshPath("rotorcap.stl"));
   ASSERT_EQ(cap.triangles.size(), 684u);
@@ -346,15 +360,7 @@ TEST(DecomposeConvexTest, RotorCapHullsStayInBoundsUnderTheVertexLimit) {
     EXPECT_GE(hull.size(), 3u);
     EXPECT_LE(static_cast<int>(hull.size()), params.max_hull_vertices);
   }
-  ExpectInsideBounds(first, cap, 0.001);
-
-  const ConvexDecomposition cached = DecomposeConvex(cap, params, dir.path());
-  EXPECT_TRUE(cached.from_cache);
-  EXPECT_EQ(cached.hulls, first.hulls);
-  RecordProperty("hulls", static_cast<int>(first.hulls.size()));
-  RecordProperty("vertices", TotalVertices(first));
-  RecordProperty("first_call_ms", static_cast<int>(1000 * first.seconds));
-  RecordProperty("cached_call_us", static_cast<int>(1e6 * cached.seconds));
+  ExpectBoundedAndCached(first, cap, params, dir);
 }
 
 TEST(DecomposeConvexTest, OpenDoltMeshDecomposes) {
@@ -369,15 +375,7 @@ TEST(DecomposeConvexTest, OpenDoltMeshDecomposes) {
   for (const Points& hull : first.hulls) {
     EXPECT_LE(static_cast<int>(hull.size()), params.max_hull_vertices);
   }
-  ExpectInsideBounds(first, dolt, 0.001);
-
-  const ConvexDecomposition cached = DecomposeConvex(dolt, params, dir.path());
-  EXPECT_TRUE(cached.from_cache);
-  EXPECT_EQ(cached.hulls, first.hulls);
-  RecordProperty("hulls", static_cast<int>(first.hulls.size()));
-  RecordProperty("vertices", TotalVertices(first));
-  RecordProperty("first_call_ms", static_cast<int>(1000 * first.seconds));
-  RecordProperty("cached_call_us", static_cast<int>(1e6 * cached.seconds));
+  ExpectBoundedAndCached(first, dolt, params, dir);
 }
 
 TEST(DecomposeConvexTest, IsDeterministicWithoutCache) {
