@@ -23,23 +23,24 @@ nlohmann::ordered_json Optional(const std::optional<double>& x) {
 }
 
 nlohmann::ordered_json SimulationJson(const sim::SimParams& p, const metrics::WrenchParams& w) {
-  return {
-      {"engine", "Bullet 3.24, single precision"},
-      {"time_step_s", p.time_step},
-      {"solver_iterations", p.solver_iterations},
-      {"approach_distance_m", p.approach_distance},
-      {"approach_speed_m_s", p.approach_speed},
-      {"settle_time_s", p.settle_time},
-      {"lift_height_m", p.lift_height},
-      {"hold_time_s", p.hold_time},
-      {"shake", p.shake},
-      {"max_time_s", p.max_time},
-      {"slip_limit_m", p.slip_limit},
-      {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
-      {"wrench_model", "Ferrari-Canny epsilon (L1), up to 3 spread contact points per jaw patch, " +
-                           std::to_string(w.cone_edges) +
-                           "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
-                           "distance)"}};
+  return {{"engine", "Bullet 3.24, single precision"},
+          {"time_step_s", p.time_step},
+          {"solver_iterations", p.solver_iterations},
+          {"approach_distance_m", p.approach_distance},
+          {"approach_speed_m_s", p.approach_speed},
+          {"settle_time_s", p.settle_time},
+          {"lift_height_m", p.lift_height},
+          {"hold_time_s", p.hold_time},
+          {"shake", p.shake},
+          {"max_time_s", p.max_time},
+          {"slip_limit_m", p.slip_limit},
+          {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
+          {"wrench_model",
+           "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
+           "hold's last 0.1 s), " +
+               std::to_string(w.cone_edges) +
+               "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
+               "distance)"}};
 }
 
 struct Scored {

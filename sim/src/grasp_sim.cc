@@ -19,8 +19,9 @@ constexpr double kGravity = 9.81;       // m/s^2
 constexpr double kTouching = 0.002;     // m: manifold points this close count as contact
 constexpr double kCouplingGain = 20.0;  // 1/s: keeps the two jaws symmetric
 constexpr double kEnvironmentFriction = 0.5;
-constexpr int kMaxContactsPerJaw = 3;
+constexpr int kPatchSteps = 24;  // the hold's last 0.1 s at 240 Hz
 constexpr int kDeepSteps = 3;
+constexpr btScalar kGuideErp = 0.8f;
 constexpr int kCrashEcho = 12;  // steps
 
 // Bullet's Debian build is single precision: values cross over as floats.
@@ -198,6 +199,9 @@ class SimWorkspace::Impl {
   EpisodeOutcome Run(const GraspRecord& grasp);
 
  private:
+  // A box of half extents `half` (m) as a convex hull with polyhedral features; owned here.
+  btCollisionShape* AddBoxHull(const Eigen::Vector3d& half, double margin);
+
   // One episode's world. Built afresh for every episode from the workspace's shapes.
   struct World;
 
@@ -212,6 +216,19 @@ class SimWorkspace::Impl {
   std::vector<btTransform> static_poses_;
 };
 
+btCollisionShape* SimWorkspace::Impl::AddBoxHull(const Eigen::Vector3d& half, double margin) {
+  const Eigen::Vector3d h = half - Eigen::Vector3d::Constant(margin);
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i) {
+    corners.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
+                         (i & 4) ? h.z() : -h.z());
+  }
+  std::unique_ptr<btCompoundShape> shape = MakeCompound({corners}, margin, &owned_);
+  btCollisionShape* out = shape.get();
+  owned_.push_back(std::move(shape));
+  return out;
+}
+
 SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
   const double margin = m_.params.collision_margin;
   object_shape_ = MakeCompound(m_.object.hulls_P, margin, &owned_);
@@ -219,23 +236,19 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
     neighbour_shapes_.push_back(MakeCompound(n.hulls_P, margin, &owned_));
   }
   if (m_.jaw_is_box) {
-    auto box = std::make_unique<btBoxShape>(ToBt(0.5 * m_.jaw_box_size));
-    box->setMargin(margin);
-    // Both shapes of a pair need polyhedral features for patch contacts.
-    box->initializePolyhedralFeatures();
-    jaw_shape_ = box.get();
-    owned_.push_back(std::move(box));
+    // A hull of the box's corners, not a btBoxShape: with polyhedral features on both,
+    // Bullet's box-versus-hull clipping missed contacts until jaws sank 5 mm into parts.
+    // The hull's margin lies outside its points, so the corners come in by the margin.
+    jaw_shape_ = AddBoxHull(0.5 * m_.jaw_box_size, margin);
   } else {
     auto compound = MakeCompound(m_.jaw_hulls_C, margin, &owned_);
     jaw_shape_ = compound.get();
     owned_.push_back(std::move(compound));
   }
   // The base is a compound so that its body frame can be the gripper frame G itself.
-  auto base_box = std::make_unique<btBoxShape>(ToBt(0.5 * BaseSize(m_.gripper)));
-  base_box->setMargin(margin);
   base_shape_ = std::make_unique<btCompoundShape>();
-  base_shape_->addChildShape(ToBt(X_GBase(m_.gripper)), base_box.get());
-  owned_.push_back(std::move(base_box));
+  base_shape_->addChildShape(ToBt(X_GBase(m_.gripper)),
+                             AddBoxHull(0.5 * BaseSize(m_.gripper), margin));
   for (const Plane& plane : m_.environment.planes) {
     auto shape = std::make_unique<btStaticPlaneShape>(ToBt(plane.normal), plane.offset);
     static_shapes_.push_back(shape.get());
@@ -318,12 +331,13 @@ bool Finite(const btRigidBody& b) {
   return std::isfinite(p.x() + p.y() + p.z() + v.x() + v.y() + v.z() + w.x() + w.y() + w.z());
 }
 
-// The up to `k` points of a patch that span it most: farthest pair, then farthest from that
-// line. Fewer, spread points keep the wrench hull small without losing the patch's torque.
-std::vector<Contact> Spread(std::vector<Contact> points, int k) {
-  if (static_cast<int>(points.size()) <= k) return points;
+// The up to 4 points of a patch that span it most: the farthest pair, the point farthest
+// from their line, then the one farthest from all three. Fewer, spread points keep the
+// wrench hull small without losing the patch's resistance to torque.
+std::vector<Contact> Spread(std::vector<Contact> points) {
+  if (points.size() <= 4) return points;
   std::vector<Contact> out;
-  auto farthest = [&](auto&& distance) {
+  auto take_farthest = [&](auto&& distance) {
     size_t best = 0;
     for (size_t i = 1; i < points.size(); ++i) {
       if (distance(points[i]) > distance(points[best])) best = i;
@@ -332,12 +346,15 @@ std::vector<Contact> Spread(std::vector<Contact> points, int k) {
     points.erase(points.begin() + static_cast<long>(best));
   };
   const Eigen::Vector3d c = points[0].p;
-  farthest([&](const Contact& q) { return (q.p - c).norm(); });
-  farthest([&](const Contact& q) { return (q.p - out[0].p).norm(); });
+  take_farthest([&](const Contact& q) { return (q.p - c).norm(); });
+  take_farthest([&](const Contact& q) { return (q.p - out[0].p).norm(); });
   const Eigen::Vector3d axis = (out[1].p - out[0].p).normalized();
-  farthest([&](const Contact& q) {
+  take_farthest([&](const Contact& q) {
     const Eigen::Vector3d r = q.p - out[0].p;
     return (r - r.dot(axis) * axis).norm();
+  });
+  take_farthest([&](const Contact& q) {
+    return std::min({(q.p - out[0].p).norm(), (q.p - out[1].p).norm(), (q.p - out[2].p).norm()});
   });
   return out;
 }
@@ -397,6 +414,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     slider->setUpperLinLimit(g.max_opening / 2);
     slider->setLowerAngLimit(0);
     slider->setUpperAngLimit(0);
+    // Stiff guides: with the default error reduction the jaws tilt under the squeeze and
+    // touch with one edge only.
+    for (int axis : {1, 2, 4, 5}) slider->setParam(BT_CONSTRAINT_STOP_ERP, kGuideErp, axis);
     slider->setPoweredLinMotor(true);
     slider->setMaxLinMotorForce(g.max_force);
     w.world.addConstraint(slider.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
@@ -425,10 +445,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   bool unstable = false;
   bool hit_fixed = false;
   bool blocked = false;
-  int deep_steps = 0;                // consecutive steps with a penetration deeper than the limit
-  const char* deep_since = nullptr;  // the phase in which that run of steps began
-  static constexpr const char* kApproach = "approach";
-  const char* phase = kApproach;
+  int deep_steps = 0;        // consecutive steps with a penetration deeper than the limit
+  bool deep_is_jam = false;  // that run of steps is the gripper jamming, not the physics
+  const char* phase = "approach";
   auto name = [&](const btCollisionObject* o) -> std::string {
     if (o == w.object) return "the part";
     if (o == w.base) return "the base";
@@ -438,6 +457,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
       if (o == w.neighbours[i]) return "neighbour " + std::to_string(i + 1);
     }
     return "a fixed obstacle";
+  };
+  auto is_neighbour = [&](const btCollisionObject* o) {
+    return std::find(w.neighbours.begin(), w.neighbours.end(), o) != w.neighbours.end();
   };
   // Keeps the first reason an episode had to stop, for the report.
   auto flag = [&](bool* which, const std::string& what) {
@@ -466,6 +488,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     }
     double deepest = 0;
     std::string deepest_pair;
+    bool deepest_has_neighbour = false;
     for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
       const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
       const bool gripper0 =
@@ -479,6 +502,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
         if (d < deepest) {
           deepest = d;
           deepest_pair = name(m->getBody0()) + " and " + name(m->getBody1());
+          deepest_has_neighbour = is_neighbour(m->getBody0()) || is_neighbour(m->getBody1());
         }
         if (d < 0 && ((gripper0 && fixed1) || (gripper1 && fixed0))) {
           flag(&hit_fixed,
@@ -490,16 +514,17 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     // penetration the solver cannot undo within kDeepSteps steps is a blow-up.
     deep_steps = deepest < -p.max_penetration ? deep_steps + 1 : 0;
     // A crash shows in the contacts a few steps after the base stops: count those steps
-    // as the approach's.
+    // as the approach's. The scene starts at rest, so neighbours pressed into something
+    // are always the gripper's doing, whatever the phase: a jam, too.
     if (deep_steps == 1) {
-      deep_since = out.steps <= approach_steps + kCrashEcho ? kApproach : phase;
+      deep_is_jam = out.steps <= approach_steps + kCrashEcho || deepest_has_neighbour;
     }
     if (deep_steps >= kDeepSteps) {
-      // In the approach only the kinematic gripper drives: a body it cannot push out of
-      // the way is an obstacle in its path, not a failure of the physics.
-      flag(deep_since == kApproach ? &blocked : &unstable,
-           "penetration of " + std::to_string(-deepest * 1000) + " mm between " + deepest_pair +
-               " for " + std::to_string(kDeepSteps) + " steps");
+      // A jam is the kinematic gripper driving into a body it cannot push out of the way:
+      // an obstacle in its path, not a failure of the physics.
+      flag(deep_is_jam ? &blocked : &unstable, "penetration of " + std::to_string(-deepest * 1000) +
+                                                   " mm between " + deepest_pair + " for " +
+                                                   std::to_string(kDeepSteps) + " steps");
     }
     return !unstable && !hit_fixed && !blocked;
   };
@@ -517,6 +542,34 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     // Out of time: the part never came to rest in the jaws.
     if (out.steps >= max_steps) return finish(Outcome::kFailure, FailureReason::kSlipped);
     return std::nullopt;
+  };
+
+  // The jaw-part contacts, in the object frame O, gathered over the last steps of the hold:
+  // a manifold keeps at most four points and cycles them, so one step shows only part of
+  // a patch.
+  std::vector<Contact> patches[2];
+  auto gather_patches = [&] {
+    const Eigen::Isometry3d X_OW =
+        (FromBt(w.object->getWorldTransform()) * m_.object.X_OP.inverse()).inverse();
+    for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
+      const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
+      const bool object_first = m->getBody0() == w.object;
+      const btCollisionObject* other = object_first ? m->getBody1() : m->getBody0();
+      if (!object_first && m->getBody1() != w.object) continue;
+      const int j = other == w.jaws[0] ? 0 : other == w.jaws[1] ? 1 : -1;
+      if (j < 0) continue;
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        const btManifoldPoint& c = m->getContactPoint(k);
+        if (c.getDistance() >= kTouching) continue;
+        // normalWorldOnB points from B to A: into the object when the object is A.
+        const Eigen::Vector3d n_W =
+            object_first ? FromBt(c.m_normalWorldOnB) : -FromBt(c.m_normalWorldOnB);
+        const Eigen::Vector3d p_W =
+            FromBt(object_first ? c.getPositionWorldOnA() : c.getPositionWorldOnB());
+        patches[j].push_back(
+            {X_OW * p_W, (X_OW.linear() * n_W).normalized(), c.m_combinedFriction});
+      }
+    }
   };
 
   // Approach with the jaws held open.
@@ -579,6 +632,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     }
     if (!step(X_WGt, -g.max_speed)) return *stopped();
     if (auto s = stopped()) return *s;
+    if (i > hold_steps - kPatchSteps) gather_patches();
   }
 
   // --- Verdict. ------------------------------------------------------------------------
@@ -593,29 +647,8 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
             RotationAngle(X_WN0[i].linear().transpose() * X_end.linear());
   }
   const bool held = touches(w.jaws[0], w.object) && touches(w.jaws[1], w.object);
-  // The final contacts, in the object frame O, for the wrench quality.
-  const Eigen::Isometry3d X_OW = (X_WP * m_.object.X_OP.inverse()).inverse();
   for (int j = 0; j < 2; ++j) {
-    std::vector<Contact> patch;
-    for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
-      const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
-      const bool object_first = m->getBody0() == w.object;
-      if (!((object_first && m->getBody1() == w.jaws[j]) ||
-            (m->getBody1() == w.object && m->getBody0() == w.jaws[j]))) {
-        continue;
-      }
-      for (int k = 0; k < m->getNumContacts(); ++k) {
-        const btManifoldPoint& c = m->getContactPoint(k);
-        if (c.getDistance() >= kTouching) continue;
-        // normalWorldOnB points from B to A: into the object when the object is A.
-        const Eigen::Vector3d n_W =
-            object_first ? FromBt(c.m_normalWorldOnB) : -FromBt(c.m_normalWorldOnB);
-        const Eigen::Vector3d p_W =
-            FromBt(object_first ? c.getPositionWorldOnA() : c.getPositionWorldOnB());
-        patch.push_back({X_OW * p_W, (X_OW.linear() * n_W).normalized(), c.m_combinedFriction});
-      }
-    }
-    for (const Contact& c : Spread(patch, kMaxContactsPerJaw)) out.contacts.push_back(c);
+    for (const Contact& c : Spread(patches[j])) out.contacts.push_back(c);
   }
   if (!held) return finish(Outcome::kFailure, FailureReason::kDropped);
   if (rec.slip >= p.slip_limit) return finish(Outcome::kFailure, FailureReason::kSlipped);

@@ -37,7 +37,7 @@ struct SimParams {
 /// The physical figures of one episode and the contacts the verdict's epsilon needs.
 struct EpisodeOutcome {
   EpisodeRecord record;           // epsilon left 0: the metrics module computes it
-  std::vector<Contact> contacts;  // final jaw-object contacts, object frame, <= 3 per jaw
+  std::vector<Contact> contacts;  // final jaw-object contacts, object frame, <= 4 per jaw
   Eigen::Isometry3d X_WO_end{Eigen::Isometry3d::Identity()};  // the part's final pose
   std::string note;          // what ended the episode early, with its figures
   double simulated_time{0};  // s
