@@ -32,18 +32,45 @@ ObjectModel MakeObjectModel(std::string name, TriangleMesh mesh, double mass, do
 }
 
 namespace internal {
+namespace {
+
+// A part made in code: `shape: {type: cylinder, radius_mm, height_mm, segments}` (base on
+// z = 0) or `shape: {type: box, size_mm: [x, y, z]}` (centred).
+TriangleMesh ReadShape(MapReader& in) {
+  if (in.Choice("type", {"cylinder", "box"}, "box") == "box") {
+    const Eigen::Vector3d size = in.LengthVector("size", std::nullopt);
+    in.Require((size.array() > 0).all(), in.Has("size") ? "size" : "size_mm",
+               "hold three positive lengths");
+    return MakeBoxMesh(size);
+  }
+  const double radius = in.Length("radius", std::nullopt);
+  in.Require(radius > 0, "radius", "be positive");
+  const double height = in.Length("height", std::nullopt);
+  in.Require(height > 0, "height", "be positive");
+  const std::int64_t segments = in.Integer("segments", 32);
+  in.Require(segments >= 3 && segments <= 1024, "segments", "be between 3 and 1024");
+  return MakeCylinderMesh(radius, height, static_cast<int>(segments));
+}
+
+}  // namespace
 
 ObjectModel ReadObject(MapReader& in, const std::string& default_name) {
   const std::filesystem::path dir = std::filesystem::path(in.file()).parent_path();
   ObjectModel object;
   object.source = in.file();
   object.name = in.String("name", default_name);
-  const std::string mesh = in.String("mesh", std::nullopt);
-  object.mesh_file = (dir / mesh).lexically_normal().string();
+  std::optional<MapReader> shape = in.MaybeMap("shape");
   MeshLoadOptions options;
-  options.scale = in.Choice("mesh_units", {"m", "mm"}, "m") == "mm" ? 1e-3 : 1.0;
-  options.holes = in.Choice("holes", {"error", "cap"}, "error") == "cap" ? HolePolicy::kCap
-                                                                         : HolePolicy::kError;
+  if (shape) {
+    if (in.Has("mesh")) in.Fail("mesh", "not be given together with shape");
+    object.mesh = ReadShape(*shape);
+    shape->Finish();
+  } else {
+    object.mesh_file = (dir / in.String("mesh", std::nullopt)).lexically_normal().string();
+    options.scale = in.Choice("mesh_units", {"m", "mm"}, "m") == "mm" ? 1e-3 : 1.0;
+    options.holes = in.Choice("holes", {"error", "cap"}, "error") == "cap" ? HolePolicy::kCap
+                                                                           : HolePolicy::kError;
+  }
   object.mass = in.Number("mass", 1.0);
   in.Require(object.mass > 0, "mass", "be positive (kg)");
   object.friction = in.Number("friction", 0.4);
@@ -74,11 +101,13 @@ ObjectModel ReadObject(MapReader& in, const std::string& default_name) {
     in.Require(p[0] > 0 && p[0] + p[1] >= p[2], "inertia",
                "be positive definite and satisfy the triangle inequality");
   }
-  try {
-    object.mesh = LoadMesh(object.mesh_file, options, &object.mesh_report);
-  } catch (const InputError& e) {
-    // Blame the key that named the mesh too, so the user finds the line to fix.
-    ThrowInputError(LocationOf(in.file(), in.node()["mesh"]), in.prefix() + "mesh: " + e.what());
+  if (!shape) {
+    try {
+      object.mesh = LoadMesh(object.mesh_file, options, &object.mesh_report);
+    } catch (const InputError& e) {
+      // Blame the key that named the mesh too, so the user finds the line to fix.
+      ThrowInputError(LocationOf(in.file(), in.node()["mesh"]), in.prefix() + "mesh: " + e.what());
+    }
   }
   if (has_com) {
     object.mass_properties.volume = object.mesh.SignedVolume();

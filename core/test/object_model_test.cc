@@ -61,6 +61,25 @@ TEST(ObjectModelTest, ErrorsNameTheLineAndKey) {
       ThrowsMessage<InputError>(HasSubstr("e.yaml:2:13: mesh_units (inch) must be one of")));
 }
 
+TEST(ObjectModelTest, ShapesAreMadeInCode) {
+  testing::TempDir dir;
+  const ObjectModel cylinder = LoadObjectFile(dir.Write(
+      "c.yaml", "shape: {type: cylinder, radius_mm: 20, height_mm: 100, segments: 64}\n"));
+  EXPECT_NEAR(cylinder.mass_properties.volume, M_PI * 0.02 * 0.02 * 0.1, 2e-3 * 1.3e-4);
+  EXPECT_NEAR(cylinder.mass_properties.com.z(), 0.05, 1e-12);
+  const ObjectModel box = LoadObjectFile(dir.Write("b.yaml", "shape: {size_mm: [10, 20, 30]}\n"));
+  EXPECT_NEAR(box.mass_properties.volume, 6e-6, 1e-15);
+  const std::string both = dir.Write(
+      "x.yaml",
+      "shape: {size_mm: [1, 1, 1]}\nmesh: " + testing::SharedData("meshes/rotorcap.stl") + "\n");
+  EXPECT_THAT([&] { LoadObjectFile(both); },
+              ThrowsMessage<InputError>(HasSubstr("x.yaml:2:7: mesh")));
+  const std::string bad =
+      dir.Write("y.yaml", "shape: {type: cylinder, radius_mm: 0, height_mm: 1}\n");
+  EXPECT_THAT([&] { LoadObjectFile(bad); },
+              ThrowsMessage<InputError>(HasSubstr("shape.radius_mm (0) must be positive")));
+}
+
 TEST(ObjectModelTest, MakeObjectModelComputesTheTorqueRadius) {
   const ObjectModel box = MakeObjectModel("box", MakeBoxMesh({0.02, 0.04, 0.08}), 1.0, 0.5);
   EXPECT_NEAR(box.torque_radius, 0.5 * Eigen::Vector3d(0.02, 0.04, 0.08).norm(), 1e-12);

@@ -2,6 +2,7 @@
 
 #include "ge/core/gripper_file.h"
 #include "ge/core/jaw_mesh.h"
+#include "ge/core/task_spec.h"
 #include "gtest/gtest.h"
 
 namespace ge {
@@ -38,6 +39,22 @@ TEST(ReferenceTest, TableSceneHasEightNeighboursAroundTheTarget) {
     const double d = n.X_WN.translation().head<2>().lpNorm<Eigen::Infinity>();
     EXPECT_NEAR(d, 0.075, 1e-12);
   }
+}
+
+// data/tasks/table_cylinders.yaml is the example scene as a file.
+TEST(ReferenceTest, TableTaskFileMatchesTheExample) {
+  const TaskSpec file =
+      LoadTaskFile(std::string(GE_SOURCE_DIR) + "/data/tasks/table_cylinders.yaml");
+  const TaskSpec code = ExampleTableTask(500);
+  EXPECT_EQ(file.sampling.num_samples, code.sampling.num_samples);
+  EXPECT_EQ(file.object.mesh.triangles.size(), code.object.mesh.triangles.size());
+  EXPECT_NEAR(file.object.mass_properties.volume, code.object.mass_properties.volume, 1e-12);
+  ASSERT_EQ(file.neighbours.size(), code.neighbours.size());
+  for (size_t i = 0; i < file.neighbours.size(); ++i) {
+    EXPECT_TRUE(file.neighbours[i].X_WN.isApprox(code.neighbours[i].X_WN, 1e-12)) << i;
+  }
+  EXPECT_TRUE(file.approach.direction.isApprox(code.approach.direction));
+  EXPECT_NEAR(file.approach.cone_angle, code.approach.cone_angle, 1e-12);
 }
 
 }  // namespace

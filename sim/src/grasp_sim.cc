@@ -458,6 +458,8 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     }
     return "a fixed obstacle";
   };
+  // The approach and the few steps in which a crash at its end still shows.
+  auto in_approach = [&] { return out.steps <= approach_steps + kCrashEcho; };
   auto is_neighbour = [&](const btCollisionObject* o) {
     return std::find(w.neighbours.begin(), w.neighbours.end(), o) != w.neighbours.end();
   };
@@ -483,7 +485,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     for (const btRigidBody* b : free_bodies) {
       if (!Finite(*b)) flag(&unstable, name(b) + " has a non-finite state");
       if (speed(b) > p.max_body_speed) {
-        flag(&unstable, name(b) + " moves at " + std::to_string(speed(b)) + " m/s");
+        // Flung by a crash of the approaching gripper, or the physics blowing up.
+        flag(in_approach() ? &blocked : &unstable,
+             name(b) + " moves at " + std::to_string(speed(b)) + " m/s");
       }
     }
     double deepest = 0;
@@ -516,9 +520,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     // A crash shows in the contacts a few steps after the base stops: count those steps
     // as the approach's. The scene starts at rest, so neighbours pressed into something
     // are always the gripper's doing, whatever the phase: a jam, too.
-    if (deep_steps == 1) {
-      deep_is_jam = out.steps <= approach_steps + kCrashEcho || deepest_has_neighbour;
-    }
+    if (deep_steps == 1) deep_is_jam = in_approach() || deepest_has_neighbour;
     if (deep_steps >= kDeepSteps) {
       // A jam is the kinematic gripper driving into a body it cannot push out of the way:
       // an obstacle in its path, not a failure of the physics.
