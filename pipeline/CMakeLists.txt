@@ -3,7 +3,7 @@ add_library(ge::pipeline ALIAS ge_pipeline)
 target_include_directories(ge_pipeline PUBLIC include PRIVATE src)
 target_link_libraries(ge_pipeline PUBLIC ge::core ge::grasp ge::sim ge::store ge::metrics)
 
-ge_add_test(ge_pipeline_test test/sampling_test.cc)
+ge_add_test(ge_pipeline_test test/sampling_test.cc test/evaluation_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_pipeline_test PRIVATE ge::pipeline)
 endif()
