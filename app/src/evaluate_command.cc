@@ -35,6 +35,10 @@ nlohmann::ordered_json SimulationJson(const sim::SimParams& p, const metrics::Wr
           {"max_time_s", p.max_time},
           {"slip_limit_m", p.slip_limit},
           {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
+          {"convergence_check",
+           "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
+           "c, 100 targets each): 91 and 96 of 100 verdicts the same, successes 69/67 and "
+           "76/76"},
           {"wrench_model",
            "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
            "hold's last 0.1 s), " +

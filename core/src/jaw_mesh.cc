@@ -150,6 +150,48 @@ std::vector<Eigen::Vector3i> TriangulatePolygon(const std::vector<Vector2d>& pol
   return triangles;
 }
 
+std::vector<std::vector<int>> ConvexPartition(const std::vector<Vector2d>& polygon) {
+  std::vector<std::vector<int>> parts;
+  for (const Eigen::Vector3i& t : TriangulatePolygon(polygon)) parts.push_back({t[0], t[1], t[2]});
+  // A merged part stays convex when no vertex of it turns clockwise.
+  auto convex = [&](const std::vector<int>& part) {
+    const size_t n = part.size();
+    for (size_t k = 0; k < n; ++k) {
+      if (Orientation(polygon[part[k]], polygon[part[(k + 1) % n]], polygon[part[(k + 2) % n]]) <
+          0) {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t a = 0; a < parts.size() && !merged; ++a) {
+      for (size_t b = a + 1; b < parts.size() && !merged; ++b) {
+        // A shared edge runs u -> v in part a and v -> u in part b.
+        const std::vector<int>& pa = parts[a];
+        const std::vector<int>& pb = parts[b];
+        for (size_t i = 0; i < pa.size() && !merged; ++i) {
+          const int u = pa[i], v = pa[(i + 1) % pa.size()];
+          for (size_t j = 0; j < pb.size(); ++j) {
+            if (pb[j] != v || pb[(j + 1) % pb.size()] != u) continue;
+            // Walk a from v round to u, then b from u round to v.
+            std::vector<int> joined;
+            for (size_t k = 0; k < pa.size(); ++k) joined.push_back(pa[(i + 1 + k) % pa.size()]);
+            for (size_t k = 2; k < pb.size(); ++k) joined.push_back(pb[(j + k) % pb.size()]);
+            if (!convex(joined)) break;
+            parts[a] = joined;
+            parts.erase(parts.begin() + static_cast<long>(b));
+            merged = true;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return parts;
+}
+
 }  // namespace internal
 
 namespace {
@@ -329,6 +371,18 @@ TriangleMesh MakeJawMesh(const JawParams& jaw, int arc_segments) {
     mesh.triangles.emplace_back(i, i + n, j + n);
   }
   return mesh;
+}
+
+std::vector<std::vector<Eigen::Vector3d>> JawConvexPieces(const JawParams& jaw, int arc_segments) {
+  const std::vector<Vector2d> profile = JawProfile(jaw, arc_segments);
+  std::vector<std::vector<Eigen::Vector3d>> pieces;
+  for (const std::vector<int>& part : internal::ConvexPartition(profile)) {
+    std::vector<Eigen::Vector3d>& piece = pieces.emplace_back();
+    for (double x : {-jaw.width / 2, jaw.width / 2}) {
+      for (int k : part) piece.emplace_back(x, profile[k].y(), profile[k].x());  // (z, y) points
+    }
+  }
+  return pieces;
 }
 
 }  // namespace ge

@@ -471,3 +471,64 @@ TEST(TriangulatePolygonTest, TriangulatesACombWithStraightVertices) {
 
 }  // namespace
 }  // namespace ge
+
+namespace ge {
+namespace {
+
+double PolygonArea(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& part) {
+  double twice = 0;
+  for (size_t k = 0; k < part.size(); ++k) {
+    const Eigen::Vector2d& a = points[part[k]];
+    const Eigen::Vector2d& b = points[part[(k + 1) % part.size()]];
+    twice += a.x() * b.y() - a.y() * b.x();
+  }
+  return 0.5 * twice;
+}
+
+TEST(ConvexPartitionTest, ReferenceProfilesSplitIntoFewConvexPartsCoveringThem) {
+  JawParams box;
+  JawParams v_cut = box;
+  v_cut.cutout = {CutoutType::kPrismatic, 0.01, 2 * M_PI / 3, 0, 0.02};
+  JawParams chamfered_v = v_cut;
+  chamfered_v.chamfer_depth = 0.025;
+  chamfered_v.chamfer_angle = M_PI / 4;
+  JawParams round = box;
+  round.cutout = {CutoutType::kRound, 0.008, 0, 0.01, 0.03};
+  for (const auto& [jaw, most] : std::vector<std::pair<JawParams, size_t>>{
+           {box, 1}, {v_cut, 2}, {chamfered_v, 3}, {round, 18}}) {
+    const std::vector<Eigen::Vector2d> profile = JawProfile(jaw);
+    const std::vector<std::vector<int>> parts = internal::ConvexPartition(profile);
+    EXPECT_LE(parts.size(), most);
+    double area = 0;
+    for (const std::vector<int>& part : parts) {
+      area += PolygonArea(profile, part);
+      for (size_t k = 0; k < part.size(); ++k) {
+        const Eigen::Vector2d a = profile[part[k]], b = profile[part[(k + 1) % part.size()]],
+                              c = profile[part[(k + 2) % part.size()]];
+        const Eigen::Vector2d ab = b - a, bc = c - b;
+        EXPECT_GE(ab.x() * bc.y() - ab.y() * bc.x(), -1e-15);  // no clockwise turn
+      }
+    }
+    std::vector<int> all(profile.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    EXPECT_NEAR(area, PolygonArea(profile, all), 1e-15);
+  }
+}
+
+TEST(ConvexPartitionTest, PiecesSpanTheJawWidth) {
+  JawParams jaw;
+  jaw.cutout = {CutoutType::kPrismatic, 0.01, 2 * M_PI / 3, 0, 0.02};
+  const auto pieces = JawConvexPieces(jaw);
+  ASSERT_EQ(pieces.size(), 2u);
+  for (const auto& piece : pieces) {
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& p : piece) box.extend(p);
+    EXPECT_NEAR(box.min().x(), -0.01, 1e-15);
+    EXPECT_NEAR(box.max().x(), 0.01, 1e-15);
+    EXPECT_GE(box.min().z(), -0.1 - 1e-15);
+    EXPECT_LE(box.max().y(), 0.025 + 1e-15);
+  }
+}
+
+}  // namespace
+}  // namespace ge

@@ -10,6 +10,7 @@
 
 #include "ge/core/error.h"
 #include "ge/core/geometry.h"
+#include "ge/core/jaw_mesh.h"
 #include "ge/sim/convex_decomposition.h"
 
 namespace ge::sim {
@@ -180,9 +181,13 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const Sim
   } else {
     const Eigen::Vector3d com = ComputeMassProperties(jaw, 1.0).com;
     d.X_JC.translation() = com;
-    for (const auto& hull : DecomposeConvex(jaw, decomposition, cache_dir).hulls) {
+    // A parametric jaw splits exactly into convex prisms; a jaw mesh is decomposed.
+    const std::vector<std::vector<Eigen::Vector3d>> pieces =
+        gripper.jaw_mesh ? DecomposeConvex(jaw, decomposition, cache_dir).hulls
+                         : JawConvexPieces(gripper.jaw);
+    for (const auto& piece : pieces) {
       std::vector<Eigen::Vector3d>& out = d.jaw_hulls_C.emplace_back();
-      for (const Eigen::Vector3d& p : hull) out.push_back(p - com);
+      for (const Eigen::Vector3d& p : piece) out.push_back(p - com);
     }
   }
 }

@@ -39,6 +39,12 @@ std::vector<Eigen::Vector2d> JawProfile(const JawParams& jaw,
 /// Demands JawParamsProblem(jaw).empty() and arc_segments >= 2.
 TriangleMesh MakeJawMesh(const JawParams& jaw, int arc_segments = kDefaultArcSegments);
 
+/// The jaw as convex prisms whose union is exactly MakeJawMesh's solid: each piece is the
+/// point set of a convex part of the profile extruded over x in [-W/2, W/2], frame J.
+/// For physics engines that collide convex shapes only. Demands JawParamsProblem(jaw).empty().
+std::vector<std::vector<Eigen::Vector3d>> JawConvexPieces(const JawParams& jaw,
+                                                          int arc_segments = kDefaultArcSegments);
+
 /// The polygon machinery behind JawProfile and MakeJawMesh, public for its tests. Both use
 /// exact orientation predicates, so collinear and touching cases are decided exactly for
 /// the doubles given.
@@ -53,6 +59,10 @@ bool IsSimplePolygon(const std::vector<Eigen::Vector2d>& polygon);
 /// allowed): n - 2 index triples, each counter-clockwise with positive area, using every
 /// polygon edge once. Demands that an ear can always be found.
 std::vector<Eigen::Vector3i> TriangulatePolygon(const std::vector<Eigen::Vector2d>& polygon);
+
+/// Hertel-Mehlhorn: the triangulation's triangles merged across shared edges while the
+/// union stays convex. Each part is a counter-clockwise list of polygon indices.
+std::vector<std::vector<int>> ConvexPartition(const std::vector<Eigen::Vector2d>& polygon);
 
 }  // namespace internal
 
