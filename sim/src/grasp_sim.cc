@@ -16,9 +16,8 @@
 namespace ge::sim {
 namespace {
 
-constexpr double kGravity = 9.81;       // m/s^2
-constexpr double kTouching = 0.002;     // m: manifold points this close count as contact
-constexpr double kCouplingGain = 20.0;  // 1/s: keeps the two jaws symmetric
+constexpr double kGravity = 9.81;    // m/s^2
+constexpr double kTouching = 0.002;  // m: manifold points this close count as contact
 constexpr double kEnvironmentFriction = 0.5;
 constexpr int kPatchSteps = 24;  // the hold's last 0.1 s at 240 Hz
 constexpr int kDeepSteps = 3;
@@ -53,6 +52,46 @@ Eigen::Isometry3d FromBt(const btTransform& T) {
 btScalar GeometricMeanFriction(const btCollisionObject* a, const btCollisionObject* b) {
   return std::sqrt(a->getFriction() * b->getFriction());
 }
+
+// The linkage of a parallel gripper: both jaws open and close by the same amount relative
+// to the base, whatever the forces on them. One solver row, between the two jaws, keeps
+// their outward speeds equal and pulls their midpoint back onto the TCP. Without it, two
+// motors capped at the same force let the part and the jaws drift sideways together.
+class JawCoupling : public btTypedConstraint {
+ public:
+  JawCoupling(btRigidBody* base, btRigidBody* jaw1, btRigidBody* jaw2)
+      : btTypedConstraint(D6_CONSTRAINT_TYPE, *jaw1, *jaw2), base_(base) {}
+
+  void getInfo1(btConstraintInfo1* info) override {
+    info->m_numConstraintRows = 1;
+    info->nub = 0;
+  }
+
+  void getInfo2(btConstraintInfo2* info) override {
+    // a: jaw 1's outward axis (+y of G). Outward speeds a.(v1 - vb) and -a.(v2 - vb) are
+    // equal when a.(v1 + v2) = 2 a.vb; the midpoint's offset a.(x1 + x2 - 2 xb) decays.
+    const btTransform& X_WG = base_->getWorldTransform();
+    const btVector3 a = X_WG.getBasis().getColumn(1);
+    for (int i = 0; i < 3; ++i) {
+      info->m_J1linearAxis[i] = a[i];
+      info->m_J2linearAxis[i] = a[i];
+      info->m_J1angularAxis[i] = 0;
+      info->m_J2angularAxis[i] = 0;
+    }
+    const btVector3 offset =
+        m_rbA.getCenterOfMassPosition() + m_rbB.getCenterOfMassPosition() - 2 * X_WG.getOrigin();
+    info->m_constraintError[0] =
+        2 * a.dot(base_->getLinearVelocity()) - info->fps * info->erp * a.dot(offset);
+    info->m_lowerLimit[0] = -SIMD_INFINITY;
+    info->m_upperLimit[0] = SIMD_INFINITY;
+  }
+
+  void setParam(int, btScalar, int) override {}
+  btScalar getParam(int, int) const override { return 0; }
+
+ private:
+  btRigidBody* base_;
+};
 
 // A rigid body as Bullet wants it: convex hulls in the principal frame P at the com.
 struct BodySpec {
@@ -292,6 +331,7 @@ struct SimWorkspace::Impl::World {
   std::vector<std::unique_ptr<btDefaultMotionState>> states;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::vector<std::unique_ptr<btSliderConstraint>> sliders;
+  std::unique_ptr<JawCoupling> coupling;
   std::vector<const btCollisionObject*> fixed;  // static environment
   btRigidBody* object{nullptr};
   std::vector<btRigidBody*> neighbours;
@@ -307,6 +347,7 @@ struct SimWorkspace::Impl::World {
   }
 
   ~World() {
+    if (coupling) world.removeConstraint(coupling.get());
     for (auto& c : sliders) world.removeConstraint(c.get());
     for (auto& b : bodies) world.removeRigidBody(b.get());
   }
@@ -427,6 +468,8 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     w.world.addConstraint(slider.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
     w.sliders.push_back(std::move(slider));
   }
+  w.coupling = std::make_unique<JawCoupling>(w.base, w.jaws[0], w.jaws[1]);
+  w.world.addConstraint(w.coupling.get(), /*disableCollisionsBetweenLinkedBodies=*/false);
 
   // --- Stepping, with the physics checks every step. ---------------------------------
   const double dt = p.time_step;
@@ -477,11 +520,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     *which = true;
   };
   auto step = [&](const Eigen::Isometry3d& X_WGt, double jaw_speed_cmd) {
-    // Coupled jaws: a common speed, and a correction that keeps them symmetric.
-    const double h0 = HalfOpening(*w.sliders[0]), h1 = HalfOpening(*w.sliders[1]);
-    const double mean = 0.5 * (h0 + h1);
-    w.sliders[0]->setTargetLinMotorVelocity(jaw_speed_cmd - kCouplingGain * (h0 - mean));
-    w.sliders[1]->setTargetLinMotorVelocity(jaw_speed_cmd - kCouplingGain * (h1 - mean));
+    // Both jaw motors run at the commanded speed; the coupling keeps them together.
+    w.sliders[0]->setTargetLinMotorVelocity(jaw_speed_cmd);
+    w.sliders[1]->setTargetLinMotorVelocity(jaw_speed_cmd);
     w.base->getMotionState()->setWorldTransform(ToBt(X_WGt));
     w.world.stepSimulation(dt, 0);
     ++out.steps;

@@ -90,10 +90,9 @@ namespace {
 
 // The flat jaw's face meets each x face of the box over y in [-12.5, 12.5] mm and z in
 // [20, 60] mm: the analytic grasp is that patch's four corners on both sides. The
-// simulated contacts are a subset of that patch (the part settles a little askew in the
-// jaws), so their epsilon may not exceed it; it must keep most of it. (The target
-// is within 10 %; the measured gap is printed.)
-TEST(GraspSimTest, EpsilonFromSimulatedContactsIsBoundedByTheFullPatch) {
+// simulated contacts are a subset of that patch, so their epsilon may not exceed it, and
+// must come within 10 % of it.
+TEST(GraspSimTest, EpsilonFromSimulatedContactsMatchesTheAnalyticPatch) {
   const TaskSpec task = TableTask(0.5);
   const EpisodeOutcome out = Simulate(task, Flat(0.5, 50));
   ASSERT_EQ(out.record.outcome, Outcome::kSuccess);
@@ -112,7 +111,7 @@ TEST(GraspSimTest, EpsilonFromSimulatedContactsIsBoundedByTheFullPatch) {
   const double simulated = metrics::FerrariCannyEpsilon(out.contacts, com, r, params);
   ASSERT_GT(expected, 0);
   EXPECT_LE(simulated, 1.02 * expected);
-  EXPECT_GE(simulated, 0.5 * expected);
+  EXPECT_GE(simulated, 0.9 * expected);
   std::printf("epsilon: simulated %.4f, analytic %.4f (%+.1f %%)\n", simulated, expected,
               100 * (simulated / expected - 1));
 }
