@@ -37,8 +37,8 @@ nlohmann::ordered_json SimulationJson(const sim::SimParams& p, const metrics::Wr
           {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
           {"convergence_check",
            "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
-           "c, 100 targets each): 91 and 96 of 100 verdicts the same, successes 69/67 and "
-           "76/76"},
+           "c, 100 targets each): 91 and 96 of 100 verdicts the same, successes 68/68 and "
+           "75/77"},
           {"wrench_model",
            "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
            "hold's last 0.1 s), " +
