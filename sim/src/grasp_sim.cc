@@ -338,7 +338,11 @@ struct SimWorkspace::Impl::World {
   btRigidBody* base{nullptr};
   btRigidBody* jaws[2]{nullptr, nullptr};
 
-  World(const SimParams& p) {
+  World(const SimParams& p, bool separating_axis_test) {
+    // The faster GJK-and-clipping contacts misjudge depths across the inner faces of a jaw
+    // made of several convex pieces (a part pressed into a V groove read 5-7 mm deep);
+    // the separating-axis test finds the true axis, at about 1.5 times the cost.
+    world.getDispatchInfo().m_enableSatConvex = separating_axis_test;
     world.setGravity(btVector3(0, 0, -kGravity));
     btContactSolverInfo& info = world.getSolverInfo();
     info.m_numIterations = p.solver_iterations;
@@ -413,7 +417,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   EpisodeOutcome out;
   EpisodeRecord& rec = out.record;
   rec.grasp_id = grasp.id;
-  World w(p);
+  World w(p, m_.jaw_hulls_C.size() > 1);
 
   for (size_t i = 0; i < static_shapes_.size(); ++i) {
     btRigidBody* body =
