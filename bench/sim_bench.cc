@@ -138,7 +138,7 @@ int main() {
   int floor_steps = 0;
   const double floor = EpisodesPerSecond([&] { floor_steps = BareEpisode(); }, kEpisodes);
   const ge::TaskSpec task = BoxTask();
-  const ge::sim::SimModel model(task, Flat(), ge::sim::SimParams{}, 0.01, "");
+  const ge::sim::SimModel model(task, Flat(), ge::SimParams{}, 0.01, "");
   ge::sim::SimWorkspace ws(model);
   int steps = 0;
   ge::Outcome outcome = ge::Outcome::kFailure;

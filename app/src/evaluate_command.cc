@@ -22,7 +22,7 @@ nlohmann::ordered_json Optional(const std::optional<double>& x) {
   return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json(nullptr);
 }
 
-nlohmann::ordered_json SimulationJson(const sim::SimParams& p, const metrics::WrenchParams& w) {
+nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w) {
   return {{"engine", "Bullet 3.24, single precision"},
           {"time_step_s", p.time_step},
           {"solver_iterations", p.solver_iterations},
@@ -158,7 +158,7 @@ void RunEvaluate(const EvaluateOptions& options) {
   eval.cache_dir = sim::DefaultCacheDir();
   nlohmann::ordered_json settings = SamplingSettingsJson(options, task, seed);
   settings["threads"] = eval.threads;
-  settings["simulation"] = SimulationJson(eval.sim, eval.wrench);
+  settings["simulation"] = SimulationJson(task.simulation, eval.wrench);
 
   std::unique_ptr<store::Store> db;
   const std::filesystem::path dir(options.out);

@@ -89,6 +89,30 @@ Environment ReadEnvironment(MapReader& task_in) {
 
 }  // namespace
 
+void SimParams::ValidateOrThrow() const {
+  auto require = [](bool ok, const char* field, double value, const char* must) {
+    if (!ok) {
+      throw InputError("simulation." + std::string(field) + " (" + std::to_string(value) +
+                       ") must " + must);
+    }
+  };
+  require(time_step > 0 && time_step <= 0.02, "time_step", time_step, "be in (0, 0.02] s");
+  require(solver_iterations >= 1, "solver_iterations", solver_iterations, "be at least 1");
+  require(approach_distance >= 0, "approach_distance", approach_distance, "be zero or more");
+  require(approach_speed > 0, "approach_speed", approach_speed, "be positive");
+  require(close_timeout > 0, "close_timeout", close_timeout, "be positive");
+  require(rest_speed > 0, "rest_speed", rest_speed, "be positive");
+  require(settle_time >= 0, "settle_time", settle_time, "be zero or more");
+  require(lift_height >= 0, "lift_height", lift_height, "be zero or more");
+  require(lift_speed > 0, "lift_speed", lift_speed, "be positive");
+  require(hold_time >= 0, "hold_time", hold_time, "be zero or more");
+  require(max_time > 0, "max_time", max_time, "be positive");
+  require(slip_limit > 0, "slip_limit", slip_limit, "be positive");
+  require(collision_margin > 0 && collision_margin < 0.01, "collision_margin", collision_margin,
+          "be in (0, 0.01) m");
+  require(jaw_mass > 0, "jaw_mass", jaw_mass, "be positive");
+}
+
 TaskSpec LoadTaskFile(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   MapReader in(path, root);
@@ -146,6 +170,31 @@ TaskSpec LoadTaskFile(const std::string& path) {
     f->Require(task.filter.angle >= 0 && task.filter.angle <= M_PI, "angle_deg",
                "be between 0 and 180 degrees");
     f->Finish();
+  }
+  if (std::optional<MapReader> s = in.MaybeMap("simulation")) {
+    SimParams& sp = task.simulation;
+    sp.time_step = s->Number("time_step", sp.time_step);
+    sp.solver_iterations = static_cast<int>(s->Integer("solver_iterations", sp.solver_iterations));
+    sp.approach_distance = s->Length("approach_distance", sp.approach_distance);
+    sp.approach_speed = s->Number("approach_speed", sp.approach_speed);
+    sp.settle_time = s->Number("settle_time", sp.settle_time);
+    sp.lift_height = s->Length("lift_height", sp.lift_height);
+    sp.lift_speed = s->Number("lift_speed", sp.lift_speed);
+    sp.hold_time = s->Number("hold_time", sp.hold_time);
+    sp.max_time = s->Number("max_time", sp.max_time);
+    sp.slip_limit = s->Length("slip_limit", sp.slip_limit);
+    const YAML::Node shake = s->Child("shake");
+    if (shake.IsDefined()) {
+      s->Require(shake.IsScalar() && YAML::convert<bool>::decode(shake, sp.shake), "shake",
+                 "be true or false");
+    }
+    try {
+      sp.ValidateOrThrow();
+    } catch (const InputError& e) {
+      // The checks name the field; the file and line come from here.
+      ThrowInputError(internal::LocationOf(in.file(), s->node()), e.what());
+    }
+    s->Finish();
   }
   const std::int64_t seed = in.Integer("seed", 0);
   in.Require(seed >= 0, "seed", "be zero or more");

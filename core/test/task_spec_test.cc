@@ -79,6 +79,20 @@ TEST_F(TaskSpecTest, ImpossibleValuesAreRejected) {
               ThrowsMessage<InputError>(HasSubstr("environment.boxes[0].size")));
 }
 
+TEST_F(TaskSpecTest, SimulationSettingsAreReadAndChecked) {
+  const TaskSpec task = LoadTaskFile(Task(
+      "object: parts/cap.yaml\nsimulation: {time_step: 0.002, lift_height_mm: 50, shake: true}\n"));
+  EXPECT_DOUBLE_EQ(task.simulation.time_step, 0.002);
+  EXPECT_NEAR(task.simulation.lift_height, 0.05, 1e-15);
+  EXPECT_TRUE(task.simulation.shake);
+  const std::string bad = Task("object: parts/cap.yaml\nsimulation: {time_step: 0.5}\n");
+  EXPECT_THAT([&] { LoadTaskFile(bad); },
+              ThrowsMessage<InputError>(HasSubstr("task.yaml:2:13: simulation.time_step (0.5")));
+  const std::string typo = Task("object: parts/cap.yaml\nsimulation: {hold_tim: 1}\n");
+  EXPECT_THAT([&] { LoadTaskFile(typo); },
+              ThrowsMessage<InputError>(HasSubstr("did you mean simulation.hold_time?")));
+}
+
 TEST_F(TaskSpecTest, InlineObjectResolvesItsMeshBesideTheTask) {
   const TaskSpec task = LoadTaskFile(
       Task("object:\n  name: inline\n  mesh: " + testing::SharedData("meshes/rotorcap.stl") +

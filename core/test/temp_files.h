@@ -1,5 +1,7 @@
 #pragma once
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,8 +15,10 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    // The pid keeps two test runs on one machine (two checkouts) out of each other's way.
     path_ = std::filesystem::temp_directory_path() /
-            (std::string("ge_") + info->test_suite_name() + "_" + info->name());
+            (std::string("ge_") + info->test_suite_name() + "_" + info->name() + "_" +
+             std::to_string(getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

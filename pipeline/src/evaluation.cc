@@ -14,7 +14,8 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   e.seconds = e.databases.seconds;
 
   const auto start = std::chrono::steady_clock::now();
-  const sim::SimModel model(task, gripper, options.sim, task.sampling.clearance, options.cache_dir);
+  const sim::SimModel model(task, gripper, task.simulation, task.sampling.clearance,
+                            options.cache_dir);
   e.object_geometry = model.ObjectGeometryReport();
   const std::vector<GraspRecord>& targets = e.databases.filtered_targets;
   e.episodes.resize(targets.size());

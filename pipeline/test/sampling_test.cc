@@ -1,5 +1,7 @@
 #include "ge/pipeline/sampling.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "ge/store/store.h"
@@ -21,8 +23,9 @@ GripperDesign Standard() {
 }
 
 TEST(SamplingTest, EveryStageIsStoredWithItsCount) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "ge_sampling_test.sqlite").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ge_sampling_test_" + std::to_string(getpid()) + ".sqlite"))
+                               .string();
   std::filesystem::remove(path);
   std::unique_ptr<store::Store> db = store::Store::Open(path);
   const std::int64_t run = db->BeginRun({"sample", "t", "g", 1, "{}"});

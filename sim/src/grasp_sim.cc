@@ -143,29 +143,6 @@ std::unique_ptr<btCompoundShape> MakeCompound(
 
 }  // namespace
 
-void SimParams::ValidateOrThrow() const {
-  auto require = [](bool ok, const char* field, double value, const char* must) {
-    if (!ok) {
-      ThrowInputError({"simulation"},
-                      std::string(field) + " (" + std::to_string(value) + ") must " + must);
-    }
-  };
-  require(time_step > 0 && time_step <= 0.02, "time_step", time_step, "be in (0, 0.02] s");
-  require(solver_iterations >= 1, "solver_iterations", solver_iterations, "be at least 1");
-  require(approach_distance >= 0, "approach_distance", approach_distance, "be zero or more");
-  require(approach_speed > 0, "approach_speed", approach_speed, "be positive");
-  require(close_timeout > 0, "close_timeout", close_timeout, "be positive");
-  require(rest_speed > 0, "rest_speed", rest_speed, "be positive");
-  require(settle_time >= 0, "settle_time", settle_time, "be zero or more");
-  require(lift_height >= 0, "lift_height", lift_height, "be zero or more");
-  require(lift_speed > 0, "lift_speed", lift_speed, "be positive");
-  require(hold_time >= 0, "hold_time", hold_time, "be zero or more");
-  require(max_time > 0, "max_time", max_time, "be positive");
-  require(slip_limit > 0, "slip_limit", slip_limit, "be positive");
-  require(collision_margin > 0 && collision_margin < 0.01, "collision_margin", collision_margin,
-          "be in (0, 0.01) m");
-  require(jaw_mass > 0, "jaw_mass", jaw_mass, "be positive");
-}
 
 struct SimModel::Data {
   SimParams params;

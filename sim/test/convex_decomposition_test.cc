@@ -1,5 +1,7 @@
 #include "ge/sim/convex_decomposition.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -30,8 +32,8 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("ge_") + info->test_suite_name() + "_" + info->name());
+    path_ = fs::temp_directory_path() / (std::string("ge_") + info->test_suite_name() + "_" +
+                                         info->name() + "_" + std::to_string(getpid()));
     fs::remove_all(path_);
   }
   ~TempDir() { fs::remove_all(path_); }

@@ -138,7 +138,8 @@ TEST(GraspSimTest, ParamsValidateAndNameTheField) {
     p.ValidateOrThrow();
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("time_step"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("simulation.time_step (-1"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -15,7 +15,6 @@ namespace ge::pipeline {
 struct EvaluationOptions {
   std::uint64_t seed{0};
   int threads{1};
-  sim::SimParams sim;
   /// Epsilon from the simulated contacts: <= 3 points per jaw patch with 6-edge cones.
   metrics::WrenchParams wrench{6};
   std::string cache_dir;  // convex decompositions; "" for none

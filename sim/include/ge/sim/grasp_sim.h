@@ -10,30 +10,6 @@
 
 namespace ge::sim {
 
-/// Settings of one simulated grasp (SPEC §2.5). Times in s, lengths in m, speeds in m/s.
-struct SimParams {
-  double time_step{1.0 / 240};
-  int solver_iterations{20};
-  double approach_distance{0.3};  // the pre-approach pose lies this far back along +z of G
-  double approach_speed{1.0};
-  double close_timeout{2.0};  // give up closing after this long
-  double rest_speed{0.001};   // the object is at rest below this speed...
-  int rest_steps{5};          // ...for more than this many steps
-  double settle_time{1.5};    // then the squeeze goes on this long before the lift
-  double lift_height{0.1};    // along world +z
-  double lift_speed{0.2};
-  double hold_time{0.5};           // held after the lift before the verdict
-  bool shake{false};               // shake about the lifted pose during the hold
-  double max_time{8.0};            // simulated time budget of the whole episode
-  double slip_limit{0.01};         // object motion relative to the jaws during the lift
-  double max_body_speed{10.0};     // faster is a physics blow-up
-  double max_penetration{0.005};   // deeper is a physics blow-up
-  double collision_margin{0.001};  // Bullet's margin; its 4 cm default inflates small parts
-  double jaw_mass{0.1};            // kg per jaw
-  /// Throws InputError naming the field and its value.
-  void ValidateOrThrow() const;
-};
-
 /// The physical figures of one episode and the contacts the verdict's epsilon needs.
 struct EpisodeOutcome {
   EpisodeRecord record;           // epsilon left 0: the metrics module computes it
