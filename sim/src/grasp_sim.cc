@@ -143,7 +143,6 @@ std::unique_ptr<btCompoundShape> MakeCompound(
 
 }  // namespace
 
-
 struct SimModel::Data {
   SimParams params;
   double clearance{0};
