@@ -15,6 +15,10 @@ double GripperDesign::JawDepth() const {
   return jaw_mesh ? jaw_mesh->Bounds().max().y() : jaw.depth;
 }
 
+bool GripperDesign::HasBoxJaws() const {
+  return !jaw_mesh && jaw.chamfer_depth == 0 && jaw.cutout.type == CutoutType::kNone;
+}
+
 Eigen::Isometry3d X_GJ1(const GripperDesign& g, double opening) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(0, opening / 2, g.tcp_offset);

@@ -28,11 +28,6 @@ Eigen::Vector3d PointInside(const TriangleMesh& mesh) {
   return centroid;
 }
 
-// A plain box jaw collides as an fcl box, several times faster than the same box as a mesh.
-bool IsPlainBox(const GripperDesign& g) {
-  return !g.jaw_mesh && g.jaw.chamfer_depth == 0 && g.jaw.cutout.type == CutoutType::kNone;
-}
-
 }  // namespace
 
 GripperGeometry::GripperGeometry(const GripperDesign& design)
@@ -40,10 +35,10 @@ GripperGeometry::GripperGeometry(const GripperDesign& design)
 
 GripperGeometry::GripperGeometry(const GripperDesign& design, const TriangleMesh& jaw)
     : design_(design),
-      jaw_(IsPlainBox(design) ? collision::Shape::FromBox(jaw.Bounds().sizes())
-                              : collision::Shape::FromMesh(jaw)),
-      X_JShape_(IsPlainBox(design) ? Eigen::Translation3d(jaw.Bounds().center())
-                                   : Eigen::Translation3d(Eigen::Vector3d::Zero())),
+      jaw_(design.HasBoxJaws() ? collision::Shape::FromBox(jaw.Bounds().sizes())
+                               : collision::Shape::FromMesh(jaw)),
+      X_JShape_(design.HasBoxJaws() ? Eigen::Translation3d(jaw.Bounds().center())
+                                    : Eigen::Translation3d(Eigen::Vector3d::Zero())),
       base_(collision::Shape::FromBox(BaseSize(design))),
       p_J_inside_(PointInside(jaw)) {}
 

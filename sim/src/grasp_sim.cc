@@ -154,7 +154,6 @@ struct SimModel::Data {
   std::vector<BodySpec> neighbours;
   std::vector<Eigen::Isometry3d> X_WN;
   // The jaw body: a box, or convex hulls, in its frame C at the jaw's com.
-  bool jaw_is_box{false};
   Eigen::Vector3d jaw_box_size{Eigen::Vector3d::Zero()};
   std::vector<std::vector<Eigen::Vector3d>> jaw_hulls_C;
   Eigen::Isometry3d X_JC{Eigen::Isometry3d::Identity()};
@@ -188,9 +187,7 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const Sim
   }
   const TriangleMesh jaw = JawMesh(gripper);
   const Eigen::AlignedBox3d bounds = jaw.Bounds();
-  d.jaw_is_box = !gripper.jaw_mesh && gripper.jaw.chamfer_depth == 0 &&
-                 gripper.jaw.cutout.type == CutoutType::kNone;
-  if (d.jaw_is_box) {
+  if (gripper.HasBoxJaws()) {
     d.jaw_box_size = bounds.sizes();
     d.X_JC.translation() = bounds.center();
   } else {
@@ -255,7 +252,7 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
   for (const BodySpec& n : m_.neighbours) {
     neighbour_shapes_.push_back(MakeCompound(n.hulls_P, margin, &owned_));
   }
-  if (m_.jaw_is_box) {
+  if (m_.gripper.HasBoxJaws()) {
     // A hull of the box's corners, not a btBoxShape: with polyhedral features on both,
     // Bullet's box-versus-hull clipping missed contacts until jaws sank 5 mm into parts.
     // The hull's margin lies outside its points, so the corners come in by the margin.

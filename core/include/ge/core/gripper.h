@@ -63,6 +63,9 @@ struct GripperDesign {
   double JawLength() const;
   /// Thickness of the jaw along y.
   double JawDepth() const;
+  /// True for parametric jaws without chamfer or cutout: plain boxes, which collide faster
+  /// as primitives than as meshes.
+  bool HasBoxJaws() const;
 };
 
 /// Pose of jaw 1 (+y) and jaw 2 (-y) in the gripper frame for an opening (m) between the
