@@ -205,7 +205,6 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const Sim
 }
 
 SimModel::~SimModel() = default;
-const SimParams& SimModel::params() const { return data_->params; }
 std::string SimModel::ObjectGeometryReport() const { return data_->object_report; }
 
 // ---------------------------------------------------------------------------------------
@@ -496,6 +495,8 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     }
     *which = true;
   };
+  std::vector<const btRigidBody*> free_bodies{w.object, w.jaws[0], w.jaws[1]};
+  free_bodies.insert(free_bodies.end(), w.neighbours.begin(), w.neighbours.end());
   auto step = [&](const Eigen::Isometry3d& X_WGt, double jaw_speed_cmd) {
     // Both jaw motors run at the commanded speed; the coupling keeps them together.
     w.sliders[0]->setTargetLinMotorVelocity(jaw_speed_cmd);
@@ -503,8 +504,6 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     w.base->getMotionState()->setWorldTransform(ToBt(X_WGt));
     w.world.stepSimulation(dt, 0);
     ++out.steps;
-    std::vector<const btRigidBody*> free_bodies{w.object, w.jaws[0], w.jaws[1]};
-    free_bodies.insert(free_bodies.end(), w.neighbours.begin(), w.neighbours.end());
     for (const btRigidBody* b : free_bodies) {
       if (!Finite(*b)) flag(&unstable, name(b) + " has a non-finite state");
       if (speed(b) > p.max_body_speed) {
@@ -514,8 +513,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
       }
     }
     double deepest = 0;
-    std::string deepest_pair;
-    bool deepest_has_neighbour = false;
+    const btPersistentManifold* deepest_manifold = nullptr;  // named only when reported
     for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
       const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
       const bool gripper0 =
@@ -528,8 +526,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
         const double d = m->getContactPoint(k).getDistance();
         if (d < deepest) {
           deepest = d;
-          deepest_pair = name(m->getBody0()) + " and " + name(m->getBody1());
-          deepest_has_neighbour = is_neighbour(m->getBody0()) || is_neighbour(m->getBody1());
+          deepest_manifold = m;
         }
         if (d < 0 && ((gripper0 && fixed1) || (gripper1 && fixed0))) {
           flag(&hit_fixed,
@@ -543,13 +540,17 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
     // A crash shows in the contacts a few steps after the base stops: count those steps
     // as the approach's. The scene starts at rest, so neighbours pressed into something
     // are always the gripper's doing, whatever the phase: a jam, too.
-    if (deep_steps == 1) deep_is_jam = in_approach() || deepest_has_neighbour;
+    if (deep_steps == 1) {
+      deep_is_jam = in_approach() || is_neighbour(deepest_manifold->getBody0()) ||
+                    is_neighbour(deepest_manifold->getBody1());
+    }
     if (deep_steps >= kDeepSteps) {
       // A jam is the kinematic gripper driving into a body it cannot push out of the way:
       // an obstacle in its path, not a failure of the physics.
-      flag(deep_is_jam ? &blocked : &unstable, "penetration of " + std::to_string(-deepest * 1000) +
-                                                   " mm between " + deepest_pair + " for " +
-                                                   std::to_string(kDeepSteps) + " steps");
+      flag(deep_is_jam ? &blocked : &unstable,
+           "penetration of " + std::to_string(-deepest * 1000) + " mm between " +
+               name(deepest_manifold->getBody0()) + " and " + name(deepest_manifold->getBody1()) +
+               " for " + std::to_string(kDeepSteps) + " steps");
     }
     return !unstable && !hit_fixed && !blocked;
   };
@@ -598,7 +599,6 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   };
 
   // Approach with the jaws held open.
-
   for (int i = 1; i <= approach_steps; ++i) {
     const double f = static_cast<double>(i) / approach_steps;
     const Eigen::Isometry3d X = Eigen::Translation3d((1 - f) * -p.approach_distance * z_W) * X_WG;

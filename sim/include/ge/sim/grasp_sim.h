@@ -29,7 +29,6 @@ class SimModel {
            double clearance, const std::string& cache_dir);
   ~SimModel();
 
-  const SimParams& params() const;
   /// How the part's collision geometry was built, for the report.
   std::string ObjectGeometryReport() const;
 
