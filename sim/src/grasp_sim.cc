@@ -453,18 +453,22 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
       std::max(1, static_cast<int>(std::ceil(p.approach_distance / p.approach_speed / dt)));
   const int max_steps = static_cast<int>(std::ceil(p.max_time / dt));
   auto speed = [](const btRigidBody* b) { return b->getLinearVelocity().length(); };
-  auto touches = [&](const btCollisionObject* a, const btCollisionObject* b) {
+  // Calls visit(point, a_is_body0) for every point closer than kTouching between a and b.
+  auto for_each_touch = [&](const btCollisionObject* a, const btCollisionObject* b, auto&& visit) {
     for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
       const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
-      if (!((m->getBody0() == a && m->getBody1() == b) ||
-            (m->getBody0() == b && m->getBody1() == a))) {
-        continue;
-      }
+      const bool a_first = m->getBody0() == a && m->getBody1() == b;
+      if (!a_first && !(m->getBody0() == b && m->getBody1() == a)) continue;
       for (int k = 0; k < m->getNumContacts(); ++k) {
-        if (m->getContactPoint(k).getDistance() < kTouching) return true;
+        const btManifoldPoint& c = m->getContactPoint(k);
+        if (c.getDistance() < kTouching) visit(c, a_first);
       }
     }
-    return false;
+  };
+  auto touches = [&](const btCollisionObject* a, const btCollisionObject* b) {
+    bool any = false;
+    for_each_touch(a, b, [&](const btManifoldPoint&, bool) { any = true; });
+    return any;
   };
   bool unstable = false;
   bool hit_fixed = false;
@@ -577,16 +581,8 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   auto gather_patches = [&] {
     const Eigen::Isometry3d X_OW =
         (FromBt(w.object->getWorldTransform()) * m_.object.X_OP.inverse()).inverse();
-    for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
-      const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
-      const bool object_first = m->getBody0() == w.object;
-      const btCollisionObject* other = object_first ? m->getBody1() : m->getBody0();
-      if (!object_first && m->getBody1() != w.object) continue;
-      const int j = other == w.jaws[0] ? 0 : other == w.jaws[1] ? 1 : -1;
-      if (j < 0) continue;
-      for (int k = 0; k < m->getNumContacts(); ++k) {
-        const btManifoldPoint& c = m->getContactPoint(k);
-        if (c.getDistance() >= kTouching) continue;
+    for (int j = 0; j < 2; ++j) {
+      for_each_touch(w.object, w.jaws[j], [&](const btManifoldPoint& c, bool object_first) {
         // normalWorldOnB points from B to A: into the object when the object is A.
         const Eigen::Vector3d n_W =
             object_first ? FromBt(c.m_normalWorldOnB) : -FromBt(c.m_normalWorldOnB);
@@ -594,7 +590,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
             FromBt(object_first ? c.getPositionWorldOnA() : c.getPositionWorldOnB());
         patches[j].push_back(
             {X_OW * p_W, (X_OW.linear() * n_W).normalized(), c.m_combinedFriction});
-      }
+      });
     }
   };
 
