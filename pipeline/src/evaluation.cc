@@ -1,9 +1,8 @@
 #include "ge/pipeline/evaluation.h"
 
-#include <chrono>
-
 #include "ge/core/parallel.h"
 #include "ge/store/store.h"
+#include "stopwatch.h"
 
 namespace ge::pipeline {
 
@@ -13,7 +12,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   e.databases = BuildGraspDatabases(task, gripper, options.seed, options.threads, store, run);
   e.seconds = e.databases.seconds;
 
-  const auto start = std::chrono::steady_clock::now();
+  const internal::Stopwatch clock;
   const sim::SimModel model(task, gripper, task.simulation, task.sampling.clearance,
                             options.cache_dir);
   e.object_geometry = model.ObjectGeometryReport();
@@ -41,8 +40,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
                 e.episodes[i] = rec;
               });
   for (std::int64_t s : steps) e.simulated_steps += s;
-  e.seconds["episodes"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e.seconds["episodes"] = clock.Seconds();
   if (store) store->WriteEpisodes(run, e.episodes, e.seconds["episodes"]);
   e.metrics = metrics::ComputeGripperMetrics(
       e.episodes, static_cast<std::int64_t>(targets.size()),

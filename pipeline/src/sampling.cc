@@ -1,27 +1,15 @@
 #include "ge/pipeline/sampling.h"
 
-#include <chrono>
 #include <cstring>
 
 #include "ge/grasp/gripper_geometry.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/grasp/target_check.h"
 #include "ge/store/store.h"
+#include "stopwatch.h"
 
 namespace ge::pipeline {
-namespace {
-
-class Stopwatch {
- public:
-  double Seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
-
-}  // namespace
+using internal::Stopwatch;
 
 GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gripper,
                                    std::uint64_t seed, int threads, store::Store* store,
