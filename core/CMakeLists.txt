@@ -13,7 +13,8 @@ add_library(ge_core
   src/yaml_input.cc
   src/object_model.cc
   src/gripper_file.cc
-  src/task_spec.cc)
+  src/task_spec.cc
+  src/study_spec.cc)
 add_library(ge::core ALIAS ge_core)
 target_include_directories(ge_core PUBLIC include PRIVATE src)
 target_link_libraries(ge_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assimp Threads::Threads)
@@ -30,7 +31,8 @@ ge_add_test(ge_core_test
   test/mass_properties_test.cc
   test/object_model_test.cc
   test/gripper_file_test.cc
-  test/task_spec_test.cc)
+  test/task_spec_test.cc
+  test/study_spec_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_core_test PRIVATE ge::core)
 endif()

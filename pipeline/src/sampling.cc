@@ -1,6 +1,8 @@
 #include "ge/pipeline/sampling.h"
 
+#include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 #include "ge/grasp/gripper_geometry.h"
 #include "ge/grasp/se3_filter.h"
@@ -15,10 +17,26 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
                                    std::uint64_t seed, int threads, store::Store* store,
                                    std::int64_t run) {
   GraspDatabases db;
+  // A resumed run keeps the stages it has; the databases are rebuilt (they are
+  // deterministic, and cheap next to the episodes) rather than read back, so that the
+  // episodes see exactly the grasps an uninterrupted run would.
+  const std::vector<store::StageInfo> written =
+      store ? store->Stages(run) : std::vector<store::StageInfo>();
   auto record = [&](const char* stage, const std::vector<GraspRecord>& grasps,
                     const Stopwatch& clock) {
     db.seconds[stage] = clock.Seconds();
-    if (store) store->WriteGraspStage(run, stage, grasps, db.seconds[stage]);
+    if (!store) return;
+    const auto it = std::find_if(written.begin(), written.end(),
+                                 [&](const store::StageInfo& s) { return s.name == stage; });
+    if (it == written.end()) {
+      store->WriteGraspStage(run, stage, grasps, db.seconds[stage]);
+    } else if (it->count != static_cast<std::int64_t>(grasps.size())) {
+      throw std::runtime_error("run " + std::to_string(run) + " of the store holds " +
+                               std::to_string(it->count) + " " + stage + ", but " +
+                               std::to_string(grasps.size()) +
+                               " were sampled now: the store was written with other settings "
+                               "or by another build");
+    }
   };
   {
     const Stopwatch clock;

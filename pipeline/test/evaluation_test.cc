@@ -1,7 +1,9 @@
 #include "ge/pipeline/evaluation.h"
 
 #include "ge/core/reference.h"
+#include "ge/store/store.h"
 #include "gtest/gtest.h"
+#include "temp_files.h"
 
 namespace ge::pipeline {
 namespace {
@@ -60,6 +62,73 @@ TEST(EvaluationTest, AJawThickerThanTheGapsHitsTheNeighbours) {
   EXPECT_GT(hits(clumsy), static_cast<std::int64_t>(clumsy.episodes.size()) / 4);
   EXPECT_GT(hits(clumsy), hits(flat));
   EXPECT_LT(clumsy.metrics.counts.num_success, flat.metrics.counts.num_success);
+}
+
+void ExpectSameEpisodes(const std::vector<EpisodeRecord>& a, const std::vector<EpisodeRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].grasp_id, b[i].grasp_id);
+    EXPECT_EQ(a[i].outcome, b[i].outcome);
+    EXPECT_EQ(a[i].reason, b[i].reason);
+    EXPECT_EQ(a[i].epsilon, b[i].epsilon);
+    EXPECT_EQ(a[i].interference, b[i].interference);
+  }
+}
+
+TEST(EvaluationTest, AResumedRunKeepsItsEpisodesAndEndsAsAWholeOne) {
+  const testing::TempDir dir;
+  const TaskSpec task = ExampleTableTask(60);
+  const GripperDesign gripper = Reference("a_standard");
+  EvaluationOptions options;
+  options.seed = 5;
+  options.threads = 2;
+  auto whole_store = store::Store::Open(dir.Path("whole.sqlite"));
+  const std::int64_t whole_run = whole_store->BeginRun({"evaluate", "t", "g", 5, "{}"});
+  const Evaluation whole = Evaluate(task, gripper, options, whole_store.get(), whole_run);
+  ASSERT_TRUE(whole.complete);
+  ASSERT_GE(whole.episodes.size(), 6u);
+  EXPECT_EQ(whole_store->ReadEpisodes(whole_run).size(), whole.episodes.size());
+
+  // An interrupted run: the grasp stages and the first third of the episodes are stored.
+  auto store = store::Store::Open(dir.Path("resumed.sqlite"));
+  const std::int64_t run = store->BeginRun({"evaluate", "t", "g", 5, "{}"});
+  const std::atomic<bool> stop{true};
+  options.stop = &stop;
+  const Evaluation stopped = Evaluate(task, gripper, options, store.get(), run);
+  EXPECT_FALSE(stopped.complete);
+  EXPECT_TRUE(stopped.episodes.empty());
+  EXPECT_EQ(stopped.metrics.counts.num_unrecorded,
+            static_cast<std::int64_t>(whole.episodes.size()));
+  EXPECT_EQ(store->Stages(run).size(), 4u);  // the databases, but no episodes stage
+  const std::size_t kept = whole.episodes.size() / 3;
+  store->AppendEpisodes(run, {whole.episodes.begin(), whole.episodes.begin() + kept});
+
+  options.stop = nullptr;
+  Progress progress;
+  options.progress = &progress;
+  const Evaluation resumed = Evaluate(task, gripper, options, store.get(), run);
+  EXPECT_TRUE(resumed.complete);
+  EXPECT_EQ(resumed.resumed_episodes, static_cast<std::int64_t>(kept));
+  EXPECT_EQ(progress.episodes_done, progress.episodes_total);
+  ExpectSameEpisodes(resumed.episodes, whole.episodes);
+  ExpectSameEpisodes(store->ReadEpisodes(run), whole.episodes);
+  EXPECT_EQ(resumed.metrics.success_ratio, whole.metrics.success_ratio);
+  EXPECT_EQ(resumed.metrics.wrench, whole.metrics.wrench);
+  EXPECT_EQ(store->Stages(run).back().name, "episodes");
+  EXPECT_EQ(store->Stages(run).back().count, static_cast<std::int64_t>(whole.episodes.size()));
+}
+
+TEST(EvaluationTest, AStoreFromOtherSettingsIsNotResumed) {
+  const testing::TempDir dir;
+  auto store = store::Store::Open(dir.Path("study.sqlite"));
+  const std::int64_t run = store->BeginRun({"evaluate", "t", "g", 5, "{}"});
+  EvaluationOptions options;
+  options.seed = 5;
+  const std::atomic<bool> stop{true};
+  options.stop = &stop;
+  Evaluate(ExampleTableTask(60), Reference("a_standard"), options, store.get(), run);
+  EXPECT_THROW(Evaluate(ExampleTableTask(61), Reference("a_standard"), options, store.get(), run),
+               std::runtime_error);
 }
 
 }  // namespace

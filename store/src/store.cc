@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -18,7 +19,7 @@ namespace {
 // of its tables.
 constexpr int kApplicationId = 0x47457661;
 // Bump on any schema change: files of another version are rejected, not misread.
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 // A writer holds the lock for one stage (tens of ms). Dozens of parallel evaluations on one
 // file can queue for seconds, and failing a study over contention is worse than waiting.
 constexpr int kBusyTimeoutMs = 60'000;
@@ -107,7 +108,9 @@ CREATE TABLE runs (
   status TEXT NOT NULL DEFAULT 'running' CHECK (status IN ('running', 'complete')),
   started_at TEXT NOT NULL DEFAULT ($NOW),
   finished_at TEXT,
-  CHECK ((status = 'complete') = (finished_at IS NOT NULL))
+  summary_json TEXT CHECK (summary_json IS NULL OR json_valid(summary_json)),
+  CHECK ((status = 'complete') = (finished_at IS NOT NULL)),
+  CHECK ((status = 'complete') = (summary_json IS NOT NULL))
 );
 CREATE TABLE stages (
   run_id INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
@@ -146,6 +149,16 @@ CREATE TABLE episodes (
   slip REAL,
   PRIMARY KEY (run_id, grasp_id)
 ) WITHOUT ROWID;
+CREATE TRIGGER episodes_need_open_episodes BEFORE INSERT ON episodes
+WHEN (SELECT status FROM runs WHERE id = NEW.run_id) IS NOT 'running'
+  OR EXISTS (SELECT 1 FROM stages WHERE run_id = NEW.run_id AND name = '$EPISODES_STAGE')
+BEGIN
+  SELECT RAISE(ABORT, 'the run is missing, not running, or its episodes are complete');
+END;
+CREATE TABLE meta (
+  key TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+) WITHOUT ROWID;
 PRAGMA application_id = $APPLICATION_ID;
 PRAGMA user_version = $SCHEMA_VERSION;
 )";
@@ -156,6 +169,7 @@ std::string SchemaSql() {
   const std::pair<std::string_view, std::string> substitutions[] = {
       {"$RUN_KINDS", SqlList(kRunKinds)},
       {"$STAGES", SqlList(stages)},
+      {"$EPISODES_STAGE", std::string(kEpisodesStage)},
       {"$GRASP_DATABASES", SqlList(kGraspDatabases)},
       {"$OUTCOMES", SqlEnumList(kOutcomes)},
       {"$REASONS", SqlEnumList(kReasons)},
@@ -259,8 +273,13 @@ class Store::Impl {
   std::string path_;
   std::unique_ptr<sqlite3, ConnectionCloser> db_;
   // Declared after db_ so that they are finalized before it closes.
-  StatementPtr insert_run_, finish_run_, select_status_, insert_stage_, select_stages_,
-      insert_grasp_, select_grasps_, insert_episode_, select_episodes_;
+  StatementPtr insert_run_, finish_run_, select_status_, select_runs_, insert_stage_,
+      select_stages_, insert_grasp_, select_grasps_, insert_episode_, select_episodes_,
+      count_episodes_, set_meta_, select_meta_;
+
+  // Runs `sql` once with `values` bound to ?1, ?2, …; returns the number of changed rows.
+  int Run(const std::string& sql, const std::vector<std::int64_t>& values,
+          std::string_view doing) const;
 
  private:
   enum class Layout { kEmpty, kStore };
@@ -345,8 +364,11 @@ void Store::Impl::Initialize() {
       "INSERT INTO runs (kind, task_file, gripper_file, seed, settings_json) "
       "VALUES (?, ?, ?, ?, ?)");
   finish_run_ = Prepare(std::string("UPDATE runs SET status = 'complete', finished_at = ") + kNow +
-                        " WHERE id = ? AND status = 'running'");
+                        ", summary_json = ? WHERE id = ? AND status = 'running'");
   select_status_ = Prepare("SELECT status FROM runs WHERE id = ?");
+  select_runs_ = Prepare(
+      "SELECT id, kind, task_file, gripper_file, seed, settings_json, status, summary_json "
+      "FROM runs ORDER BY id");
   insert_stage_ = Prepare("INSERT INTO stages (run_id, name, count, seconds) VALUES (?, ?, ?, ?)");
   select_stages_ =
       Prepare("SELECT name, count, seconds FROM stages WHERE run_id = ? ORDER BY rowid");
@@ -361,6 +383,22 @@ void Store::Impl::Initialize() {
   select_episodes_ = Prepare(
       "SELECT grasp_id, outcome, reason, epsilon, interference, slip FROM episodes "
       "WHERE run_id = ? ORDER BY grasp_id");
+  count_episodes_ = Prepare("SELECT count(*) FROM episodes WHERE run_id = ?");
+  set_meta_ = Prepare("INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)");
+  select_meta_ = Prepare("SELECT value FROM meta WHERE key = ?");
+}
+
+int Store::Impl::Run(const std::string& sql, const std::vector<std::int64_t>& values,
+                     std::string_view doing) const {
+  sqlite3_stmt* raw = nullptr;
+  Check(sqlite3_prepare_v2(db_.get(), sql.c_str(), -1, &raw, nullptr), doing);
+  const StatementPtr s(raw);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    Bind(s.get(), static_cast<int>(i + 1), values[i], doing);
+  }
+  while (Step(s.get(), doing)) {
+  }
+  return sqlite3_changes(db_.get());
 }
 
 void Store::Impl::WriteStage(std::int64_t run, std::string_view name, std::size_t count,
@@ -414,10 +452,11 @@ std::int64_t Store::BeginRun(const RunInfo& info) {
   return sqlite3_last_insert_rowid(impl_->db_.get());
 }
 
-void Store::FinishRun(std::int64_t run) {
+void Store::FinishRun(std::int64_t run, const std::string& summary_json) {
   const std::string doing = "finishing run " + std::to_string(run);
   const Use s(impl_->finish_run_);
-  impl_->Bind(s.get(), 1, run, doing);
+  impl_->Bind(s.get(), 1, summary_json, doing);
+  impl_->Bind(s.get(), 2, run, doing);
   impl_->Step(s.get(), doing);
   if (sqlite3_changes(impl_->db_.get()) != 1) {
     throw std::runtime_error(impl_->path_ + ": " + doing + ": no running run with that id");
@@ -453,9 +492,12 @@ void Store::WriteGraspStage(std::int64_t run, std::string_view database,
   });
 }
 
-void Store::WriteEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& episodes,
-                          double seconds) {
-  impl_->WriteStage(run, kEpisodesStage, episodes.size(), seconds, [&](const std::string& doing) {
+void Store::AppendEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& episodes) {
+  const std::string doing =
+      "appending " + std::to_string(episodes.size()) + " episodes to run " + std::to_string(run);
+  impl_->Exec("BEGIN IMMEDIATE", doing);  // see Initialize()
+  const RollbackGuard guard(impl_->db_.get());
+  {
     const Use s(impl_->insert_episode_);
     impl_->Bind(s.get(), 1, run, doing);
     for (const EpisodeRecord& e : episodes) {
@@ -468,7 +510,20 @@ void Store::WriteEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& ep
       impl_->Step(s.get(), doing);
       sqlite3_reset(s.get());
     }
-  });
+  }
+  impl_->Exec("COMMIT", doing);
+}
+
+void Store::FinishEpisodes(std::int64_t run, double seconds) {
+  std::int64_t count = 0;
+  {
+    const std::string doing = "counting the episodes of run " + std::to_string(run);
+    const Use s(impl_->count_episodes_);
+    impl_->Bind(s.get(), 1, run, doing);
+    if (impl_->Step(s.get(), doing)) count = sqlite3_column_int64(s.get(), 0);
+  }
+  impl_->WriteStage(run, kEpisodesStage, static_cast<std::size_t>(count), seconds,
+                    [](const std::string&) {});
 }
 
 std::vector<GraspRecord> Store::ReadGrasps(std::int64_t run, std::string_view database) const {
@@ -540,6 +595,97 @@ std::vector<StageInfo> Store::Stages(std::int64_t run) const {
                       sqlite3_column_double(s.get(), 2)});
   }
   return stages;
+}
+
+std::vector<RunRecord> Store::Runs() const {
+  const char* doing = "listing the runs";
+  const Use s(impl_->select_runs_);
+  std::vector<RunRecord> runs;
+  while (impl_->Step(s.get(), doing)) {
+    RunRecord r;
+    r.id = sqlite3_column_int64(s.get(), 0);
+    r.info.kind = ColumnText(s.get(), 1);
+    r.info.task_file = ColumnText(s.get(), 2);
+    r.info.gripper_file = ColumnText(s.get(), 3);
+    r.info.seed = static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 4));
+    r.info.settings_json = ColumnText(s.get(), 5);
+    r.status = ColumnText(s.get(), 6) == "complete" ? RunStatus::kComplete : RunStatus::kRunning;
+    r.summary_json = ColumnText(s.get(), 7);
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+void Store::SetMeta(std::string_view key, std::string_view value) {
+  const std::string doing = "setting '" + std::string(key) + "'";
+  const Use s(impl_->set_meta_);
+  impl_->Bind(s.get(), 1, key, doing);
+  impl_->Bind(s.get(), 2, value, doing);
+  impl_->Step(s.get(), doing);
+}
+
+std::optional<std::string> Store::Meta(std::string_view key) const {
+  const std::string doing = "reading '" + std::string(key) + "'";
+  const Use s(impl_->select_meta_);
+  impl_->Bind(s.get(), 1, key, doing);
+  if (!impl_->Step(s.get(), doing)) return std::nullopt;
+  return std::string(ColumnText(s.get(), 0));
+}
+
+std::int64_t Store::CopyRun(const std::string& source_path, std::int64_t source_run) {
+  // Opening it first checks that it is a store of this schema version.
+  if (!std::filesystem::is_regular_file(source_path))
+    ThrowInputError({source_path}, "no such store");
+  Open(source_path);
+  const std::string doing = "copying run " + std::to_string(source_run) + " of " + source_path;
+  {
+    sqlite3_stmt* raw = nullptr;
+    impl_->Check(
+        sqlite3_prepare_v2(impl_->db_.get(), "ATTACH DATABASE ? AS source", -1, &raw, nullptr),
+        doing);
+    const StatementPtr attach(raw);
+    impl_->Bind(attach.get(), 1, std::string_view(source_path), doing);
+    impl_->Step(attach.get(), doing);
+  }
+  struct Detach {
+    sqlite3* db;
+    ~Detach() { sqlite3_exec(db, "DETACH DATABASE source", nullptr, nullptr, nullptr); }
+  } detach{impl_->db_.get()};
+
+  impl_->Exec("BEGIN IMMEDIATE", doing);  // see Initialize()
+  std::int64_t run = 0;
+  {
+    const RollbackGuard guard(impl_->db_.get());
+    // Running while its rows go in, as the triggers require; complete at the end.
+    if (impl_->Run("INSERT INTO runs (kind, task_file, gripper_file, seed, settings_json, "
+                   "started_at) SELECT kind, task_file, gripper_file, seed, settings_json, "
+                   "started_at FROM source.runs WHERE id = ?1 AND status = 'complete'",
+                   {source_run}, doing) != 1) {
+      ThrowInputError({source_path}, "has no complete run " + std::to_string(source_run));
+    }
+    run = sqlite3_last_insert_rowid(impl_->db_.get());
+    const std::string stage_copy =
+        "INSERT INTO stages (run_id, name, count, seconds, written_at) SELECT ?2, name, count, "
+        "seconds, written_at FROM source.stages WHERE run_id = ?1 AND name ";
+    const std::string episodes_stage = "'" + std::string(kEpisodesStage) + "'";
+    impl_->Run(stage_copy + "!= " + episodes_stage + " ORDER BY rowid", {source_run, run}, doing);
+    impl_->Run(std::string("INSERT INTO grasps (run_id, database, grasp_id, ") +
+                   kGraspValueColumns + ") SELECT ?2, database, grasp_id, " + kGraspValueColumns +
+                   " FROM source.grasps WHERE run_id = ?1",
+               {source_run, run}, doing);
+    impl_->Run(
+        "INSERT INTO episodes (run_id, grasp_id, outcome, reason, epsilon, interference, "
+        "slip) SELECT ?2, grasp_id, outcome, reason, epsilon, interference, slip FROM "
+        "source.episodes WHERE run_id = ?1",
+        {source_run, run}, doing);
+    impl_->Run(stage_copy + "= " + episodes_stage, {source_run, run}, doing);
+    impl_->Run(
+        "UPDATE runs SET (status, finished_at, summary_json) = (SELECT status, "
+        "finished_at, summary_json FROM source.runs WHERE id = ?1) WHERE id = ?2",
+        {source_run, run}, doing);
+    impl_->Exec("COMMIT", doing);
+  }
+  return run;
 }
 
 }  // namespace ge::store

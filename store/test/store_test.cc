@@ -139,7 +139,10 @@ TEST_F(StoreTest, RoundTripsEveryOutcomeAndReason) {
   episodes[3].epsilon = std::numeric_limits<double>::quiet_NaN();  // blown-up physics
   auto store = Store::Open(path_);
   const std::int64_t run = store->BeginRun(kRun);
-  store->WriteEpisodes(run, episodes, 2.0);
+  store->AppendEpisodes(run, std::vector<EpisodeRecord>(episodes.begin(), episodes.begin() + 5));
+  store->AppendEpisodes(run, std::vector<EpisodeRecord>(episodes.begin() + 5, episodes.end()));
+  EXPECT_THAT(store->Stages(run), IsEmpty());
+  store->FinishEpisodes(run, 2.0);
 
   const std::vector<EpisodeRecord> read = store->ReadEpisodes(run);
   ASSERT_EQ(read.size(), episodes.size());
@@ -272,10 +275,107 @@ TEST_F(StoreTest, RunGoesFromRunningToComplete) {
   EXPECT_THAT([&] { store->FinishRun(run); },
               ThrowsMessage<std::runtime_error>(
                   HasSubstr(path_ + ": finishing run 1: no running run with that id")));
-  EXPECT_THAT([&] { store->WriteEpisodes(run, {}, 0); },
+  EXPECT_THAT([&] { store->FinishEpisodes(run, 0); },
               ThrowsMessage<std::runtime_error>(HasSubstr("the run is missing or not running")));
+  EXPECT_THAT([&] { store->AppendEpisodes(run, {EpisodeRecord{}}); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("the run is missing, not running")));
   EXPECT_THAT([&] { store->Status(99); },
               ThrowsMessage<std::runtime_error>(HasSubstr(": no run with that id")));
+}
+
+TEST_F(StoreTest, EpisodesCloseWithTheirStage) {
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  const EpisodeRecord first{5, Outcome::kSuccess, FailureReason::kNone, 0.2, 0.01, 0.001};
+  store->AppendEpisodes(run, {first});
+  EXPECT_THAT([&] { store->AppendEpisodes(run, {first}); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("UNIQUE constraint failed")));
+  // The failed batch left nothing behind.
+  EXPECT_EQ(store->ReadEpisodes(run).size(), 1u);
+  store->FinishEpisodes(run, 1.5);
+  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("episodes", 1)));
+  EXPECT_THAT([&] { store->AppendEpisodes(run, {EpisodeRecord{6}}); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("its episodes are complete")));
+}
+
+TEST_F(StoreTest, ListsRunsWithTheirSummaries) {
+  auto store = Store::Open(path_);
+  const std::int64_t first = store->BeginRun(kRun);
+  RunInfo other = kRun;
+  other.kind = "study";
+  other.seed = std::numeric_limits<std::uint64_t>::max();
+  const std::int64_t second = store->BeginRun(other);
+  store->FinishRun(first, R"({"draws": 7})");
+  const std::vector<RunRecord> runs = store->Runs();
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].id, first);
+  EXPECT_EQ(runs[0].status, RunStatus::kComplete);
+  EXPECT_EQ(runs[0].summary_json, R"({"draws": 7})");
+  EXPECT_EQ(runs[0].info.task_file, kRun.task_file);
+  EXPECT_EQ(runs[0].info.settings_json, kRun.settings_json);
+  EXPECT_EQ(runs[1].id, second);
+  EXPECT_EQ(runs[1].info.kind, "study");
+  EXPECT_EQ(runs[1].info.seed, other.seed);
+  EXPECT_EQ(runs[1].status, RunStatus::kRunning);
+  EXPECT_EQ(runs[1].summary_json, "");
+  EXPECT_THAT([&] { store->FinishRun(second, "{oops"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("json_valid(summary_json)")));
+}
+
+TEST_F(StoreTest, MetaIsSetReplacedAndRead) {
+  auto store = Store::Open(path_);
+  EXPECT_EQ(store->Meta("study"), std::nullopt);
+  store->SetMeta("study", "a");
+  store->SetMeta("study", "b");
+  EXPECT_EQ(Store::Open(path_)->Meta("study"), "b");
+}
+
+TEST_F(StoreTest, CopiesACompleteRunBitForBit) {
+  const std::string source_path = (dir_ / "shard.sqlite").string();
+  const std::vector<GraspRecord> grasps = MakeGrasps(30, 11);
+  std::int64_t source_run = 0;
+  std::int64_t unfinished = 0;
+  {
+    auto source = Store::Open(source_path);
+    source->BeginRun(kRun);  // ids differ between the files
+    source_run = source->BeginRun(kRun);
+    source->WriteGraspStage(source_run, "samples", grasps, 0.5);
+    source->WriteGraspStage(source_run, "filtered_targets", MakeGrasps(3, 12), 0.25);
+    source->AppendEpisodes(source_run,
+                           {{1, Outcome::kFailure, FailureReason::kDropped, 0, 0.5, 0.02},
+                            {3, Outcome::kSuccess, FailureReason::kNone, 0.125, 0, 0}});
+    source->FinishEpisodes(source_run, 4.0);
+    source->FinishRun(source_run, R"({"x": 1})");
+    unfinished = source->BeginRun(kRun);
+  }
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->CopyRun(source_path, source_run);
+  EXPECT_EQ(run, 1);
+  auto source = Store::Open(source_path);
+  EXPECT_EQ(store->Status(run), RunStatus::kComplete);
+  EXPECT_EQ(store->Runs()[0].summary_json, R"({"x": 1})");
+  const std::vector<StageInfo> stages = store->Stages(run);
+  ASSERT_THAT(stages, ElementsAre(IsStage("samples", 30), IsStage("filtered_targets", 3),
+                                  IsStage("episodes", 2)));
+  EXPECT_EQ(stages[2].seconds, 4.0);
+  const std::vector<GraspRecord> copied = store->ReadGrasps(run, "samples");
+  const std::vector<GraspRecord> original = source->ReadGrasps(source_run, "samples");
+  ASSERT_EQ(copied.size(), original.size());
+  for (std::size_t i = 0; i < copied.size(); ++i) {
+    EXPECT_EQ(copied[i].X_OG.matrix(), original[i].X_OG.matrix());
+  }
+  const std::vector<EpisodeRecord> episodes = store->ReadEpisodes(run);
+  ASSERT_EQ(episodes.size(), 2u);
+  EXPECT_EQ(episodes[1].epsilon, 0.125);
+  EXPECT_EQ(episodes[0].reason, FailureReason::kDropped);
+
+  EXPECT_THAT([&] { store->CopyRun(source_path, unfinished); },
+              ThrowsMessage<InputError>(HasSubstr(source_path + ": has no complete run 3")));
+  EXPECT_EQ(store->Runs().size(), 1u);
+  const std::string missing = (dir_ / "missing.sqlite").string();
+  EXPECT_THAT([&] { store->CopyRun(missing, 1); },
+              ThrowsMessage<InputError>(HasSubstr(missing + ": no such store")));
+  EXPECT_FALSE(std::filesystem::exists(missing));
 }
 
 TEST_F(StoreTest, SqliteErrorsNameTheFile) {
@@ -313,10 +413,10 @@ TEST_F(StoreTest, RejectsForeignSqliteFile) {
 
 TEST_F(StoreTest, RejectsOtherSchemaVersion) {
   Store::Open(path_);
-  PatchHeader(path_, 60, 2);
+  PatchHeader(path_, 60, 1);
   EXPECT_THAT([&] { Store::Open(path_); },
               ThrowsMessage<InputError>(
-                  HasSubstr(path_ + ": store schema version 2, but this build reads version 1")));
+                  HasSubstr(path_ + ": store schema version 1, but this build reads version 2")));
 }
 
 TEST_F(StoreTest, RejectsMissingDirectory) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -12,27 +13,43 @@
 
 namespace ge::pipeline {
 
+/// Live counts for a progress display: the pipeline writes them, anyone may read them.
+struct Progress {
+  std::atomic<std::int64_t> episodes_done{0};   // of the evaluation, resumed ones included
+  std::atomic<std::int64_t> episodes_total{0};  // its filtered targets; 0 while sampling
+};
+
 struct EvaluationOptions {
   std::uint64_t seed{0};
   int threads{1};
   /// Epsilon from the simulated contacts: <= 3 points per jaw patch with 6-edge cones.
   metrics::WrenchParams wrench{6};
   std::string cache_dir;  // convex decompositions; "" for none
+  /// Once it reads true, no further episode starts (those running finish and are kept).
+  const std::atomic<bool>* stop{nullptr};
+  Progress* progress{nullptr};
 };
 
 /// One gripper on one task, sampled, simulated and scored (SPEC §2).
 struct Evaluation {
   GraspDatabases databases;
   std::vector<EpisodeRecord> episodes;  // one per filtered target, in target order
+  /// False when stopped early: `episodes` then lacks some targets, and the metrics
+  /// count those as failures.
+  bool complete{true};
+  std::int64_t resumed_episodes{0};  // found in the store, not simulated again
   metrics::GripperMetrics metrics;
-  std::int64_t simulated_steps{0};
+  std::int64_t simulated_steps{0};        // of the episodes simulated in this call
   std::string object_geometry;            // how the part's collision geometry was built
   std::map<std::string, double> seconds;  // wall time per stage
 };
 
-/// Runs every stage; each is written to `store` (when not null) as soon as it is done.
-/// Episodes run on options.threads threads, each with its own Bullet workspace; the result
-/// does not depend on the thread count.
+/// Runs every stage; each is written to `store` (when not null) as soon as it is done, and
+/// each episode is committed as it ends. A run that already holds stages and episodes
+/// (an interrupted one) is resumed: its episodes are kept, not simulated again. Episodes
+/// run on options.threads threads, each with its own Bullet workspace; an episode depends
+/// only on its grasp and the scene, so the result does not depend on the thread count or
+/// on where a run was interrupted. Store failures throw std::runtime_error.
 Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run);
 

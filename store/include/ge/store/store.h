@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,14 +13,14 @@
 namespace ge::store {
 
 /// Run kinds BeginRun accepts.
-inline constexpr std::array<std::string_view, 2> kRunKinds{"sample", "evaluate"};
+inline constexpr std::array<std::string_view, 3> kRunKinds{"sample", "evaluate", "study"};
 
 /// Grasp databases WriteGraspStage and ReadGrasps accept (SPEC §2.1–2.3). The outcome
 /// databases of SPEC §3 (successes, failures, …) are `episodes` rows selected by outcome.
 inline constexpr std::array<std::string_view, 4> kGraspDatabases{
     "samples", "targets", "filtered_samples", "filtered_targets"};
 
-/// The stage name WriteEpisodes records.
+/// The stage name FinishEpisodes records.
 inline constexpr std::string_view kEpisodesStage{"episodes"};
 
 /// What a run was started with; stored verbatim.
@@ -33,6 +34,14 @@ struct RunInfo {
 
 enum class RunStatus { kRunning, kComplete };
 
+/// A stored run, as Runs() lists it.
+struct RunRecord {
+  std::int64_t id{0};
+  RunInfo info;
+  RunStatus status{RunStatus::kRunning};
+  std::string summary_json;  // what FinishRun recorded; "" while running
+};
+
 /// One written stage: its name, how many rows it holds, and how long it took.
 struct StageInfo {
   std::string name;       // one of kGraspDatabases or kEpisodesStage
@@ -41,8 +50,10 @@ struct StageInfo {
 };
 
 /// The study's SQLite file (`study.sqlite`): runs and, per run, its grasp databases and
-/// episodes. Each stage is written in one transaction together with its `stages` row, so
-/// after a crash a stage is either listed with all its rows or absent.
+/// episodes. Each grasp database is written in one transaction together with its `stages`
+/// row, so after a crash it is either listed with all its rows or absent. Episodes are
+/// committed as they end (AppendEpisodes); the `episodes` stage row, written once all are
+/// in, says the run's episodes are complete.
 ///
 /// Errors: a path that is not (and cannot become) a gripper-eval store throws InputError;
 /// any other SQLite failure throws std::runtime_error naming the file and SQLite's message,
@@ -64,16 +75,22 @@ class Store {
 
   /// Adds a run with status 'running' and returns its id.
   std::int64_t BeginRun(const RunInfo& info);
-  /// Marks a running run 'complete' and stamps its finish time.
-  void FinishRun(std::int64_t run);
+  /// Marks a running run 'complete', stamps its finish time and records `summary_json`
+  /// (valid JSON: what the run found beyond its rows, e.g. the sampler's counts).
+  void FinishRun(std::int64_t run, const std::string& summary_json = "{}");
   RunStatus Status(std::int64_t run) const;
+  /// Every run, by ascending id.
+  std::vector<RunRecord> Runs() const;
 
   /// Writes a whole grasp database of `run` and its stage row atomically. Rotations are
   /// stored as unit quaternions with w >= 0.
   void WriteGraspStage(std::int64_t run, std::string_view database,
                        const std::vector<GraspRecord>& grasps, double seconds);
-  /// Writes all episodes of `run` and the stage row kEpisodesStage atomically.
-  void WriteEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& episodes, double seconds);
+  /// Commits finished episodes of `run` in one transaction. The run must be running, its
+  /// episodes stage not yet written, and no grasp id already recorded.
+  void AppendEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& episodes);
+  /// Writes the stage row kEpisodesStage, counting the run's episodes: no more may follow.
+  void FinishEpisodes(std::int64_t run, double seconds);
 
   /// The grasps of one database, by ascending id; empty if that stage is not written.
   std::vector<GraspRecord> ReadGrasps(std::int64_t run, std::string_view database) const;
@@ -81,6 +98,16 @@ class Store {
   std::vector<EpisodeRecord> ReadEpisodes(std::int64_t run) const;
   /// The written stages of `run`, in the order they were written.
   std::vector<StageInfo> Stages(std::int64_t run) const;
+
+  /// Facts about the whole store, such as which study it belongs to: set (or replace) one,
+  /// read one (nullopt when never set).
+  void SetMeta(std::string_view key, std::string_view value);
+  std::optional<std::string> Meta(std::string_view key) const;
+
+  /// Copies complete run `source_run` of the store file `source_path`, with its stages,
+  /// grasps and episodes bit for bit, in one transaction; returns its id here. Throws
+  /// InputError when that file is not a store or the run is missing or not complete.
+  std::int64_t CopyRun(const std::string& source_path, std::int64_t source_run);
 
  private:
   class Impl;  // src/: owns the sqlite3 connection and its prepared statements
