@@ -1,8 +1,26 @@
-add_executable(gripper-eval src/main.cc src/sample_command.cc src/evaluate_command.cc
-                            src/run_options.cc src/output.cc)
-target_include_directories(gripper-eval PRIVATE src)
-target_link_libraries(gripper-eval PRIVATE ge::pipeline ge::store CLI11::CLI11
-                                           nlohmann_json::nlohmann_json)
+# Everything but main() is a library, so that app/test can test it.
+add_library(ge_app STATIC
+  src/sample_command.cc
+  src/evaluate_command.cc
+  src/study_command.cc
+  src/study.cc
+  src/study_report.cc
+  src/progress.cc
+  src/plots.cc
+  src/run_options.cc
+  src/output.cc)
+target_include_directories(ge_app PUBLIC src)
+target_link_libraries(ge_app PUBLIC ge::pipeline ge::store CLI11::CLI11 nlohmann_json::nlohmann_json
+                             PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+
+add_executable(gripper-eval src/main.cc)
+target_link_libraries(gripper-eval PRIVATE ge_app)
 target_compile_definitions(gripper-eval PRIVATE GE_VERSION="${PROJECT_VERSION}")
 # The binary lives at build/gripper-eval, as the README's commands use it.
 set_target_properties(gripper-eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+ge_add_test(ge_app_test test/plots_test.cc test/progress_test.cc test/study_test.cc)
+if(GE_BUILD_TESTS)
+  target_link_libraries(ge_app_test PRIVATE ge_app opencv_core opencv_imgcodecs)
+  target_include_directories(ge_app_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)
+endif()

@@ -25,3 +25,6 @@ add_library(ge_bullet INTERFACE IMPORTED)
 target_include_directories(ge_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS}
                                                      ${BULLET_INCLUDE_DIRS}/HACD)
 target_link_libraries(ge_bullet INTERFACE ${GE_HACD_LIBRARY} ${BULLET_LIBRARIES})
+
+# The study's plots (app) and, later, depth images (scene_capture).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)

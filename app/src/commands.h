@@ -1,6 +1,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 
 namespace ge::app {
 
@@ -8,5 +9,18 @@ namespace ge::app {
 void AddSampleCommand(CLI::App* app);
 /// Adds `gripper-eval evaluate`.
 void AddEvaluateCommand(CLI::App* app);
+/// Adds `gripper-eval study`, `merge` and `report`.
+void AddStudyCommands(CLI::App* app);
+
+/// Thrown by a command that ends early on purpose (e.g. stopped by a signal); main exits
+/// with `code`.
+class ExitRequest : public std::runtime_error {
+ public:
+  explicit ExitRequest(int code) : std::runtime_error("exit"), code_(code) {}
+  int code() const { return code_; }
+
+ private:
+  int code_;
+};
 
 }  // namespace ge::app

@@ -22,31 +22,6 @@ nlohmann::ordered_json Optional(const std::optional<double>& x) {
   return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json(nullptr);
 }
 
-nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w) {
-  return {{"engine", "Bullet 3.24, single precision"},
-          {"time_step_s", p.time_step},
-          {"solver_iterations", p.solver_iterations},
-          {"approach_distance_m", p.approach_distance},
-          {"approach_speed_m_s", p.approach_speed},
-          {"settle_time_s", p.settle_time},
-          {"lift_height_m", p.lift_height},
-          {"hold_time_s", p.hold_time},
-          {"shake", p.shake},
-          {"max_time_s", p.max_time},
-          {"slip_limit_m", p.slip_limit},
-          {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
-          {"convergence_check",
-           "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
-           "c, 100 targets each): 91 and 96 of 100 verdicts the same, successes 68/68 and "
-           "75/77"},
-          {"wrench_model",
-           "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
-           "hold's last 0.1 s), " +
-               std::to_string(w.cone_edges) +
-               "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
-               "distance)"}};
-}
-
 struct Scored {
   std::string gripper;
   pipeline::Evaluation evaluation;
@@ -173,7 +148,7 @@ void RunEvaluate(const EvaluateOptions& options) {
                            options.example ? "built-in" : options.gripper, seed, settings.dump()})
            : 0;
     scored.push_back({gripper.name, pipeline::Evaluate(task, gripper, eval, db.get(), run)});
-    if (db) db->FinishRun(run);
+    if (db) db->FinishRun(run, RunSummaryJson(scored.back().evaluation).dump());
   }
   PrintTable(task, scored, seed);
   if (!db) return;

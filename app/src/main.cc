@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", GE_VERSION);
   ge::app::AddSampleCommand(&app);
   ge::app::AddEvaluateCommand(&app);
+  ge::app::AddStudyCommands(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;  // a usage error is bad input too
+  } catch (const ge::app::ExitRequest& e) {
+    return e.code();
   } catch (const ge::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

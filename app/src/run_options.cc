@@ -76,4 +76,39 @@ nlohmann::ordered_json CountsJson(const pipeline::GraspDatabases& db) {
           {"filtered_targets", db.filtered_targets.size()}};
 }
 
+nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w) {
+  return {{"engine", "Bullet 3.24, single precision"},
+          {"time_step_s", p.time_step},
+          {"solver_iterations", p.solver_iterations},
+          {"approach_distance_m", p.approach_distance},
+          {"approach_speed_m_s", p.approach_speed},
+          {"settle_time_s", p.settle_time},
+          {"lift_height_m", p.lift_height},
+          {"hold_time_s", p.hold_time},
+          {"shake", p.shake},
+          {"max_time_s", p.max_time},
+          {"slip_limit_m", p.slip_limit},
+          {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
+          {"convergence_check",
+           "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
+           "c, 100 targets each): 91 and 96 of 100 verdicts the same, successes 68/68 and "
+           "75/77"},
+          {"wrench_model",
+           "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
+           "hold's last 0.1 s), " +
+               std::to_string(w.cone_edges) +
+               "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
+               "distance)"}};
+}
+
+nlohmann::ordered_json RunSummaryJson(const pipeline::Evaluation& e) {
+  nlohmann::ordered_json counts = CountsJson(e.databases);
+  counts["sampler_exhausted"] = e.databases.sampler_exhausted;
+  return {{"counts", counts},
+          {"collision_geometry", e.object_geometry},
+          {"resumed_episodes", e.resumed_episodes},
+          {"simulated_steps", e.simulated_steps},
+          {"timings_s", e.seconds}};
+}
+
 }  // namespace ge::app

@@ -7,6 +7,8 @@
 
 #include "ge/core/gripper.h"
 #include "ge/core/task_spec.h"
+#include "ge/metrics/wrench_quality.h"
+#include "ge/pipeline/evaluation.h"
 #include "ge/pipeline/sampling.h"
 
 namespace ge::app {
@@ -37,5 +39,9 @@ nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const Tas
 nlohmann::ordered_json ObjectJson(const ObjectModel& object);
 /// The counts of every grasp database and of the sampler's draws.
 nlohmann::ordered_json CountsJson(const pipeline::GraspDatabases& db);
+/// The simulation settings and the models behind the verdicts, for the reports.
+nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w);
+/// What a finished evaluation found beyond its stored rows (the store's run summary).
+nlohmann::ordered_json RunSummaryJson(const pipeline::Evaluation& e);
 
 }  // namespace ge::app

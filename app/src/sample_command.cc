@@ -24,7 +24,7 @@ void RunSample(const RunOptions& options) {
       db->BeginRun({"sample", options.task, options.gripper, seed, settings.dump()});
   const pipeline::GraspDatabases grasps =
       pipeline::BuildGraspDatabases(task, gripper, seed, options.Threads(), db.get(), run);
-  db->FinishRun(run);
+  db->FinishRun(run, nlohmann::ordered_json{{"counts", CountsJson(grasps)}}.dump());
 
   nlohmann::ordered_json summary;
   summary["task"] = task.name;

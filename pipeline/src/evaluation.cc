@@ -51,6 +51,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   for (const auto& episode : episodes) e.resumed_episodes += episode.has_value();
   if (options.progress) {
     options.progress->episodes_done = e.resumed_episodes;
+    options.progress->episodes_resumed = e.resumed_episodes;
     options.progress->episodes_total = n;
   }
 

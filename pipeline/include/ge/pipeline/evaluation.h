@@ -15,8 +15,9 @@ namespace ge::pipeline {
 
 /// Live counts for a progress display: the pipeline writes them, anyone may read them.
 struct Progress {
-  std::atomic<std::int64_t> episodes_done{0};   // of the evaluation, resumed ones included
-  std::atomic<std::int64_t> episodes_total{0};  // its filtered targets; 0 while sampling
+  std::atomic<std::int64_t> episodes_done{0};     // of the evaluation, resumed ones included
+  std::atomic<std::int64_t> episodes_total{0};    // its filtered targets; 0 while sampling
+  std::atomic<std::int64_t> episodes_resumed{0};  // of episodes_done, found in the store
 };
 
 struct EvaluationOptions {

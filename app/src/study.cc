@@ -1,0 +1,149 @@
+#include "study.h"
+
+#include <fstream>
+#include <iterator>
+
+#include "ge/core/error.h"
+#include "ge/pipeline/evaluation.h"
+#include "output.h"
+#include "progress.h"
+#include "run_options.h"
+
+namespace ge::app {
+namespace {
+
+std::uint64_t FileDigest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
+}  // namespace
+
+Shard ParseShard(const std::string& text) {
+  Shard shard;
+  char slash = 0;
+  char rest = 0;
+  const int read = std::sscanf(text.c_str(), "%d%c%d%c", &shard.index, &slash, &shard.count, &rest);
+  if (read != 3 || slash != '/' || shard.count < 1 || shard.index < 1 ||
+      shard.index > shard.count) {
+    ThrowInputError({"command line"},
+                    "--shard (" + text + ") must be K/N with 1 <= K <= N, e.g. 1/4");
+  }
+  return shard;
+}
+
+std::vector<StudyItem> StudyItems(const StudySpec& study) {
+  std::vector<StudyItem> items;
+  for (std::size_t t = 0; t < study.tasks.size(); ++t) {
+    for (std::size_t g = 0; g < study.grippers.size(); ++g) {
+      for (std::uint64_t seed : study.seeds) items.push_back({t, g, seed});
+    }
+  }
+  return items;
+}
+
+nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
+  auto entries = [](const auto& items, const std::vector<std::string>& files) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      list.push_back({{"name", items[i].name}, {"file_digest", Hex64(FileDigest(files[i]))}});
+    }
+    return list;
+  };
+  return {{"name", study.name},
+          {"grippers", entries(study.grippers, study.gripper_files)},
+          {"tasks", entries(study.tasks, study.task_files)},
+          {"seeds", study.seeds},
+          {"samples", study.samples ? nlohmann::ordered_json(*study.samples) : nullptr}};
+}
+
+void ClaimStore(store::Store* db, const std::string& path, const nlohmann::ordered_json& identity) {
+  const std::optional<std::string> held = db->Meta("study");
+  if (!held) {
+    if (!db->Runs().empty()) ThrowInputError({path}, "holds runs that belong to no study");
+    db->SetMeta("study", identity.dump());
+    return;
+  }
+  const nlohmann::ordered_json theirs = nlohmann::ordered_json::parse(*held);
+  if (theirs == identity) return;
+  std::string differs;
+  for (const auto& [key, value] : identity.items()) {
+    if (!theirs.contains(key) || theirs[key] != value) {
+      differs += (differs.empty() ? "" : ", ") + key;
+    }
+  }
+  ThrowInputError({path}, "holds another study ('" + theirs.value("name", std::string("?")) +
+                              "'; differs in: " + differs +
+                              "); give this study its own --out folder");
+}
+
+store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int threads) {
+  const TaskSpec& task = study.tasks[item.task];
+  nlohmann::ordered_json settings = {{"task_file", study.task_files[item.task]},
+                                     {"gripper_file", study.gripper_files[item.gripper]},
+                                     {"seed", item.seed},
+                                     {"num_samples", task.sampling.num_samples},
+                                     {"threads", threads}};
+  settings["simulation"] = SimulationJson(task.simulation, pipeline::EvaluationOptions().wrench);
+  return {"study", task.name, study.grippers[item.gripper].name, item.seed, settings.dump()};
+}
+
+bool SameEvaluation(const store::RunInfo& a, const store::RunInfo& b) {
+  return a.kind == b.kind && a.task_file == b.task_file && a.gripper_file == b.gripper_file &&
+         a.seed == b.seed;
+}
+
+StudyRunOutcome RunStudy(const StudySpec& study, store::Store* db, const StudyRunOptions& options) {
+  std::vector<StudyItem> mine;
+  const std::vector<StudyItem> items = StudyItems(study);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (static_cast<int>(i % options.shard.count) == options.shard.index - 1) {
+      mine.push_back(items[i]);
+    }
+  }
+  StudyRunOutcome outcome;
+  outcome.evaluations = static_cast<std::int64_t>(mine.size());
+  const std::vector<store::RunRecord> stored = db->Runs();
+  if (options.progress) options.progress->Begin(outcome.evaluations);
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    if (options.stop && *options.stop) {
+      outcome.interrupted = true;
+      break;
+    }
+    const StudyItem& item = mine[i];
+    const store::RunInfo info = StudyRunInfo(study, item, options.threads);
+    const auto it = std::find_if(stored.begin(), stored.end(), [&](const store::RunRecord& r) {
+      return SameEvaluation(r.info, info);
+    });
+    if (it != stored.end() && it->status == store::RunStatus::kComplete) {
+      ++outcome.already_complete;
+      if (options.progress) options.progress->Skip();
+      continue;
+    }
+    const std::int64_t run = it != stored.end() ? it->id : db->BeginRun(info);
+    pipeline::EvaluationOptions eval;
+    eval.seed = item.seed;
+    eval.threads = options.threads;
+    eval.cache_dir = options.cache_dir;
+    eval.stop = options.stop;
+    if (options.progress) {
+      eval.progress = options.progress->StartEvaluation(info.task_file + " × " + info.gripper_file +
+                                                        ", seed " + std::to_string(item.seed));
+    }
+    const pipeline::Evaluation e =
+        pipeline::Evaluate(study.tasks[item.task], study.grippers[item.gripper], eval, db, run);
+    if (!e.complete) {
+      outcome.interrupted = true;
+      break;
+    }
+    db->FinishRun(run, RunSummaryJson(e).dump());
+    ++outcome.completed;
+    if (options.progress) options.progress->EndEvaluation();
+  }
+  return outcome;
+}
+
+}  // namespace ge::app

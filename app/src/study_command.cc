@@ -1,0 +1,188 @@
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "commands.h"
+#include "ge/core/error.h"
+#include "ge/core/parallel.h"
+#include "ge/sim/convex_decomposition.h"
+#include "progress.h"
+#include "study.h"
+#include "study_report.h"
+
+namespace ge::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Set by SIGINT/SIGTERM: no new episode starts, and the finished ones are already stored.
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler stores to it");
+
+extern "C" void OnStopSignal(int signal) {
+  g_signal = signal;
+  g_stop = true;
+}
+
+// One signal stops cleanly; a second one kills (SA_RESETHAND restores the default).
+void InstallStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+std::string StorePath(const fs::path& dir) { return (dir / "study.sqlite").string(); }
+
+fs::path MakeOutputDir(const std::string& out) {
+  const fs::path dir(out);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    ThrowInputError({out}, "--out cannot be created: " + ec.message());
+  }
+  return dir;
+}
+
+struct StudyOptions {
+  std::string study_file;
+  std::string out;
+  int threads{0};
+  std::string shard{"1/1"};
+  bool quiet{false};
+};
+
+void Report(const store::Store& db, const fs::path& dir) {
+  const StudyReport report = WriteStudyReports(db, StorePath(dir), dir);
+  PrintStudyTable(report);
+  std::printf("%lld of %lld evaluations in the store -> %s\n",
+              static_cast<long long>(report.present), static_cast<long long>(report.expected),
+              (dir / "report.json").c_str());
+}
+
+void RunStudyCommand(const StudyOptions& options) {
+  const Shard shard = ParseShard(options.shard);
+  const StudySpec study = LoadStudyFile(options.study_file);
+  const nlohmann::ordered_json identity = StudyIdentity(study);
+  const fs::path dir = MakeOutputDir(options.out);
+  std::unique_ptr<store::Store> db = store::Store::Open(StorePath(dir));
+  ClaimStore(db.get(), StorePath(dir), identity);
+
+  InstallStopHandlers();
+  StudyRunOptions run;
+  run.threads = options.threads > 0 ? options.threads : HardwareThreads();
+  run.shard = shard;
+  run.stop = &g_stop;
+  run.cache_dir = sim::DefaultCacheDir();
+  StudyRunOutcome outcome;
+  {
+    ProgressDisplay progress(ProgressDisplay::ModeFor(stderr, options.quiet), stderr);
+    run.progress = &progress;
+    outcome = RunStudy(study, db.get(), run);
+  }
+  if (outcome.interrupted) {
+    std::fprintf(stderr,
+                 "stopped: %lld of %lld evaluations of shard %d/%d complete; every finished "
+                 "episode is in %s.\nto resume, run the same command again\n",
+                 static_cast<long long>(outcome.already_complete + outcome.completed),
+                 static_cast<long long>(outcome.evaluations), shard.index, shard.count,
+                 StorePath(dir).c_str());
+    throw ExitRequest(128 + (g_signal != 0 ? g_signal : SIGINT));
+  }
+  std::printf("%s, shard %d/%d: %lld evaluations (%lld already complete), %d threads\n",
+              study.name.c_str(), shard.index, shard.count,
+              static_cast<long long>(outcome.evaluations),
+              static_cast<long long>(outcome.already_complete), run.threads);
+  Report(*db, dir);
+}
+
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+
+void RunMerge(const MergeOptions& options) {
+  // Every input is checked before anything is written.
+  std::optional<std::string> identity;
+  std::vector<std::pair<std::string, store::RunRecord>> runs;  // (store path, run)
+  for (const std::string& input : options.inputs) {
+    const std::string path = StorePath(input);
+    if (!fs::is_regular_file(path)) ThrowInputError({path}, "no such store");
+    const std::unique_ptr<store::Store> shard = store::Store::Open(path);
+    const std::optional<std::string> held = shard->Meta("study");
+    if (!held) ThrowInputError({path}, "holds no study");
+    if (identity && *held != *identity) {
+      ThrowInputError({path}, "holds another study than " + StorePath(options.inputs[0]));
+    }
+    identity = held;
+    for (const store::RunRecord& r : shard->Runs()) {
+      if (r.info.kind != "study") continue;
+      if (r.status != store::RunStatus::kComplete) {
+        ThrowInputError({path}, "evaluation " + r.info.task_file + " x " + r.info.gripper_file +
+                                    ", seed " + std::to_string(r.info.seed) +
+                                    " is unfinished; resume that shard first");
+      }
+      runs.emplace_back(path, r);
+    }
+  }
+  const fs::path dir = MakeOutputDir(options.out);
+  std::unique_ptr<store::Store> db = store::Store::Open(StorePath(dir));
+  ClaimStore(db.get(), StorePath(dir), nlohmann::ordered_json::parse(*identity));
+  std::vector<store::RunInfo> present;
+  for (const store::RunRecord& r : db->Runs()) {
+    if (r.status == store::RunStatus::kComplete) present.push_back(r.info);
+  }
+  int copied = 0;
+  for (const auto& [path, r] : runs) {
+    const bool have = std::any_of(present.begin(), present.end(), [&](const store::RunInfo& p) {
+      return SameEvaluation(p, r.info);
+    });
+    if (have) continue;
+    db->CopyRun(path, r.id);
+    present.push_back(r.info);
+    ++copied;
+  }
+  std::printf("merged %d evaluations from %zu stores\n", copied, options.inputs.size());
+  Report(*db, dir);
+}
+
+}  // namespace
+
+void AddStudyCommands(CLI::App* app) {
+  auto study = std::make_shared<StudyOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "study",
+      "Run grippers x tasks x seeds: resumable (run it again after a stop), shardable, "
+      "with reports and plots");
+  cmd->add_option("study", study->study_file, "study file (YAML)")->required();
+  cmd->add_option("--out", study->out, "output folder (holds study.sqlite)")->required();
+  cmd->add_option("--threads", study->threads, "worker threads (default: all)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--shard", study->shard, "run shard K of N of the evaluations (K/N)");
+  cmd->add_flag("--quiet", study->quiet, "no progress display");
+  cmd->callback([study] { RunStudyCommand(*study); });
+
+  auto merge = std::make_shared<MergeOptions>();
+  CLI::App* merge_cmd = app->add_subcommand(
+      "merge", "Merge the stores of a study's shards into one folder and write its reports");
+  merge_cmd->add_option("dirs", merge->inputs, "shard output folders")->required();
+  merge_cmd->add_option("--out", merge->out, "output folder")->required();
+  merge_cmd->callback([merge] { RunMerge(*merge); });
+
+  auto report_dir = std::make_shared<std::string>();
+  CLI::App* report_cmd = app->add_subcommand(
+      "report", "Regenerate a study folder's reports and plots from its store alone");
+  report_cmd->add_option("dir", *report_dir, "study output folder")->required();
+  report_cmd->callback([report_dir] {
+    const std::string path = StorePath(*report_dir);
+    if (!fs::is_regular_file(path)) ThrowInputError({path}, "no such store");
+    Report(*store::Store::Open(path), *report_dir);
+  });
+}
+
+}  // namespace ge::app
