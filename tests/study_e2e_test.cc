@@ -1,0 +1,211 @@
+// End-to-end: `gripper-eval study`, `merge` and `report` on a small study (2 grippers x 1
+// task x 2 seeds, small N): run whole, as 2 shards merged, and killed then resumed.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "ge/store/store.h"
+#include "gtest/gtest.h"
+#include "temp_files.h"
+#include "tool_runner.h"
+
+namespace ge {
+namespace {
+
+using testing::ReadFile;
+using testing::RunTool;
+namespace fs = std::filesystem;
+
+std::string SmallStudy(const testing::TempDir& dir, int samples) {
+  const std::string data = std::string(GE_SOURCE_DIR) + "/data";
+  return dir.Write("small.yaml",
+                   "name: small\ngrippers: [" + data + "/grippers/a_standard.yaml, " + data +
+                       "/grippers/c_flat.yaml]\ntasks: [" + data +
+                       "/tasks/table_cylinders.yaml]\nseeds: 2\noverrides: {samples: " +
+                       std::to_string(samples) + "}\n");
+}
+
+// Starts the tool in the background; its output goes to `log`.
+pid_t StartTool(const std::string& args, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string command =
+        "exec " + std::string(GE_BINARY) + " " + args + " >" + log + " 2>&1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Episodes stored so far (0 while the store does not exist yet).
+std::int64_t StoredEpisodes(const std::string& path) {
+  if (!fs::exists(path)) return 0;
+  try {
+    auto db = store::Store::Open(path);
+    std::int64_t n = 0;
+    for (const store::RunRecord& r : db->Runs()) {
+      n += static_cast<std::int64_t>(db->ReadEpisodes(r.id).size());
+    }
+    return n;
+  } catch (const std::exception&) {
+    return 0;  // the schema is being created
+  }
+}
+
+// Waits until the background tool has stored `episodes` episodes; false if it ended first.
+bool WaitForEpisodes(pid_t pid, const std::string& store, std::int64_t episodes) {
+  for (int i = 0; i < 1200; ++i) {
+    if (waitpid(pid, nullptr, WNOHANG) == pid) return false;
+    if (StoredEpisodes(store) >= episodes) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+int ExitCode(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
+  const testing::TempDir dir;
+  const std::string study = SmallStudy(dir, 60);
+  const testing::RunResult whole = RunTool("study " + study + " --out " + dir.Path("whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  EXPECT_NE(whole.output.find("4 of 4 evaluations in the store"), std::string::npos);
+  const std::string metrics = ReadFile(dir.Path("whole/metrics.csv"));
+  ASSERT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 3);  // header + 2 grippers
+  for (const char* plot : {"plots/table_cylinders.png", "plots/table_cylinders_repeats.png"}) {
+    EXPECT_GT(fs::file_size(dir.Path(std::string("whole/") + plot)), 10'000u) << plot;
+  }
+
+  // Two shards at once, one thread each, as on two cluster nodes.
+  const pid_t first = StartTool(
+      "study " + study + " --threads 1 --shard 1/2 --out " + dir.Path("s1"), dir.Path("s1.log"));
+  const pid_t second = StartTool(
+      "study " + study + " --threads 1 --shard 2/2 --out " + dir.Path("s2"), dir.Path("s2.log"));
+  ASSERT_EQ(ExitCode(first), 0) << ReadFile(dir.Path("s1.log"));
+  ASSERT_EQ(ExitCode(second), 0) << ReadFile(dir.Path("s2.log"));
+  EXPECT_NE(ReadFile(dir.Path("s1.log")).find("2 of 4 evaluations in the store"),
+            std::string::npos);
+  const testing::RunResult merged =
+      RunTool("merge " + dir.Path("s1") + " " + dir.Path("s2") + " --out " + dir.Path("merged"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(ReadFile(dir.Path("merged/metrics.csv")), metrics);
+  EXPECT_EQ(ReadFile(dir.Path("merged/runs.csv")), ReadFile(dir.Path("whole/runs.csv")));
+
+  // Killed without warning once some episodes are stored, then run again.
+  const std::string resumed = dir.Path("resumed");
+  const pid_t victim = StartTool("study " + study + " --out " + resumed, dir.Path("r.log"));
+  ASSERT_TRUE(WaitForEpisodes(victim, resumed + "/study.sqlite", 60))
+      << "the study ended before it could be killed";
+  kill(victim, SIGKILL);
+  EXPECT_EQ(ExitCode(victim), -SIGKILL);
+  EXPECT_FALSE(fs::exists(resumed + "/report.json"));
+  const testing::RunResult again = RunTool("study " + study + " --out " + resumed);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ReadFile(resumed + "/metrics.csv"), metrics);
+
+  // The reports come back from the store alone.
+  fs::remove_all(resumed + "/plots");
+  fs::remove(resumed + "/metrics.csv");
+  fs::remove(resumed + "/report.json");
+  const testing::RunResult report = RunTool("report " + resumed);
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  EXPECT_EQ(ReadFile(resumed + "/metrics.csv"), metrics);
+  EXPECT_TRUE(fs::exists(resumed + "/plots/table_cylinders.png"));
+  EXPECT_TRUE(fs::exists(resumed + "/report.json"));
+
+  // A complete study run again redoes nothing.
+  const testing::RunResult done = RunTool("study " + study + " --quiet --out " + resumed);
+  ASSERT_EQ(done.exit_code, 0) << done.output;
+  EXPECT_NE(done.output.find("4 evaluations (4 already complete)"), std::string::npos)
+      << done.output;
+}
+
+TEST(StudyE2E, SigtermStopsWithinASecondAndSaysHowToResume) {
+  const testing::TempDir dir;
+  const std::string store = dir.Path("out/study.sqlite");
+  const pid_t pid =
+      StartTool("study " + SmallStudy(dir, 200) + " --out " + dir.Path("out"), dir.Path("log"));
+  ASSERT_TRUE(WaitForEpisodes(pid, store, 5));
+  const auto sent = std::chrono::steady_clock::now();
+  kill(pid, SIGTERM);
+  EXPECT_EQ(ExitCode(pid), 128 + SIGTERM);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_NE(ReadFile(dir.Path("log")).find("to resume, run the same command again"),
+            std::string::npos)
+      << ReadFile(dir.Path("log"));
+  EXPECT_FALSE(fs::exists(dir.Path("out/report.json")));
+  EXPECT_GE(StoredEpisodes(store), 5);
+}
+
+struct BadStudyCase {
+  const char* name;
+  const char* study_body;  // $DATA is the project's data folder
+  const char* options;
+  const char* message;
+};
+
+TEST(StudyE2E, BadStudiesExitTwoAndTouchNothing) {
+  const testing::TempDir dir;
+  const std::string data = std::string(GE_SOURCE_DIR) + "/data";
+  const BadStudyCase cases[] = {
+      {"unknown gripper",
+       "grippers: [$DATA/grippers/nope.yaml]\ntasks: [$DATA/tasks/table_cylinders.yaml]\nseeds: "
+       "1\n",
+       "", "grippers[0] ($DATA/grippers/nope.yaml) must name an existing file"},
+      {"zero seeds",
+       "grippers: [$DATA/grippers/a_standard.yaml]\ntasks: "
+       "[$DATA/tasks/table_cylinders.yaml]\nseeds: 0\n",
+       "", ":3:8: seeds (0) must be a count from 1 to 100000"},
+      {"shard 3/2",
+       "grippers: [$DATA/grippers/a_standard.yaml]\ntasks: "
+       "[$DATA/tasks/table_cylinders.yaml]\nseeds: 1\n",
+       "--shard 3/2", "--shard (3/2) must be K/N with 1 <= K <= N"}};
+  for (const BadStudyCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::string body = c.study_body, message = c.message;
+    for (std::string* text : {&body, &message}) {
+      for (std::size_t at = text->find("$DATA"); at != std::string::npos;
+           at = text->find("$DATA")) {
+        text->replace(at, 5, data);
+      }
+    }
+    const std::string study = dir.Write("bad.yaml", body);
+    const testing::RunResult r =
+        RunTool("study " + study + " " + c.options + " --out " + dir.Path("out"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir.Path("out")));
+  }
+
+  // A store of another study is refused, and left as it was.
+  const std::string small = SmallStudy(dir, 20);
+  const testing::RunResult first = RunTool("study " + small + " --quiet --out " + dir.Path("s"));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::string bytes = ReadFile(dir.Path("s/study.sqlite"));
+  const std::string report = ReadFile(dir.Path("s/report.json"));
+  std::string text = ReadFile(small);
+  text.replace(text.find("seeds: 2"), 8, "seeds: 3");
+  const std::string more_seeds = dir.Write("more.yaml", text);
+  const testing::RunResult r = RunTool("study " + more_seeds + " --out " + dir.Path("s"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(dir.Path("s/study.sqlite") +
+                          ": holds another study ('small'; differs in: seeds)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(ReadFile(dir.Path("s/study.sqlite")), bytes);
+  EXPECT_EQ(ReadFile(dir.Path("s/report.json")), report);
+}
+
+}  // namespace
+}  // namespace ge
