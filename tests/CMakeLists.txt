@@ -4,3 +4,8 @@ target_include_directories(ge_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)
 target_compile_definitions(ge_e2e_test PRIVATE GE_BINARY="$<TARGET_FILE:gripper-eval>")
 add_dependencies(ge_e2e_test gripper-eval)
 add_test(NAME header_dependencies COMMAND ${PROJECT_SOURCE_DIR}/tests/check_header_deps.sh)
+# A real one-node Slurm cluster on loopback runs the study as a job array (needs root and
+# the slurm-wlm and munge packages, which scripts/setup installs).
+add_test(NAME slurm_study COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/study_slurm_test.sh
+                                  $<TARGET_FILE:gripper-eval>)
+set_tests_properties(slurm_study PROPERTIES TIMEOUT 300)
