@@ -89,10 +89,12 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
           {"max_time_s", p.max_time},
           {"slip_limit_m", p.slip_limit},
           {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
+          {"contact_threshold_m", 0.0025},
+          {"jaws", "held by their guides: they slide, never turn"},
           {"convergence_check",
            "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
-           "c, 100 targets each): 91 and 96 of 100 verdicts the same, successes 68/68 and "
-           "75/77"},
+           "c, 140 targets each): 130 and 133 of 140 verdicts the same, successes 99/100 and "
+           "105/109"},
           {"wrench_model",
            "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
            "hold's last 0.1 s), " +

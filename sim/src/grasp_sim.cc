@@ -19,6 +19,9 @@ namespace {
 constexpr double kGravity = 9.81;    // m/s^2
 constexpr double kTouching = 0.002;  // m: manifold points this close count as contact
 constexpr double kEnvironmentFriction = 0.5;
+// m: contact points are made within, and kept up to, this distance. Bullet's default scales
+// it with each shape's size (1-3 mm here). S moves by at most 0.03 between 2.5 and 5 mm.
+constexpr double kContactThreshold = 0.0025;
 constexpr int kPatchSteps = 24;  // the hold's last 0.1 s at 240 Hz
 constexpr int kDeepSteps = 3;
 constexpr btScalar kGuideErp = 0.8f;
@@ -120,16 +123,26 @@ BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& part
   return spec;
 }
 
+// A compound with the fixed contact threshold.
+class FixedThresholdCompound : public btCompoundShape {
+ public:
+  explicit FixedThresholdCompound(int children = 0)
+      : btCompoundShape(/*enableDynamicAabbTree=*/true, children) {}
+  btScalar getContactBreakingThreshold(btScalar) const override { return kContactThreshold; }
+};
+
 std::unique_ptr<btCompoundShape> MakeCompound(
     const std::vector<std::vector<Eigen::Vector3d>>& hulls, double margin,
     std::vector<std::unique_ptr<btCollisionShape>>* owned) {
-  auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/true,
-                                                    static_cast<int>(hulls.size()));
+  auto compound = std::make_unique<FixedThresholdCompound>(static_cast<int>(hulls.size()));
   for (const std::vector<Eigen::Vector3d>& hull : hulls) {
     auto shape = std::make_unique<btConvexHullShape>();
     for (const Eigen::Vector3d& p : hull) shape->addPoint(ToBt(p), false);
-    shape->recalcLocalAabb();
+    // The margin first: the cached bounds include the margin of the moment, and with
+    // Bullet's 4 cm default every piece's bounds were 4 cm too wide (two neighbouring Dolts
+    // then tested nearly all of their 115 x 115 piece pairs every step).
     shape->setMargin(margin);
+    shape->recalcLocalAabb();
     // Polyhedral features give whole contact patches instead of single points.
     shape->initializePolyhedralFeatures();
     btTransform identity;
@@ -262,7 +275,7 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
     owned_.push_back(std::move(compound));
   }
   // The base is a compound so that its body frame can be the gripper frame G itself.
-  base_shape_ = std::make_unique<btCompoundShape>();
+  base_shape_ = std::make_unique<FixedThresholdCompound>();
   base_shape_->addChildShape(ToBt(X_GBase(m_.gripper)),
                              AddBoxHull(0.5 * BaseSize(m_.gripper), margin));
   for (const Plane& plane : m_.environment.planes) {
@@ -414,8 +427,10 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   const double opening = TargetOpening(g, grasp.width, m_.clearance);
   w.base = w.Add(base_shape_.get(), ToBt(X_WGpre), 0, btVector3(0, 0, 0), g.friction);
   w.base->setCollisionFlags(w.base->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-  btVector3 jaw_inertia(0, 0, 0);
-  jaw_shape_->calculateLocalInertia(p.jaw_mass, jaw_inertia);
+  // The guides hold a jaw's orientation exactly: the base only translates, so the jaws
+  // never turn, and a zero inertia tells Bullet they cannot (the soft angular rows of the
+  // slider let contact torques twist light jaws and loosen the grip).
+  const btVector3 jaw_inertia(0, 0, 0);
   for (int j = 0; j < 2; ++j) {
     const Eigen::Isometry3d X_GJ = j == 0 ? X_GJ1(g, opening) : X_GJ2(g, opening);
     w.jaws[j] =
