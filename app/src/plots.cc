@@ -316,7 +316,8 @@ void WriteBarChart(const TaskSummary& task, const std::filesystem::path& png) {
       if (spread && scale[m] > 0) top = std::max(top, (spread->mean + spread->stddev) / scale[m]);
     }
   }
-  const Axis axis = MakeAxis(0, std::ceil(top * 10 - 1e-6) / 10, 0.2);
+  // Error bars of a tiny best (S 0.004 +- 0.012) would stretch the axis to 4: clip at 1.5.
+  const Axis axis = MakeAxis(0, std::min(1.5, std::ceil(top * 10 - 1e-6) / 10), 0.2);
 
   std::vector<LegendEntry> entries;
   for (const Metric& metric : kMetrics) {
@@ -349,8 +350,13 @@ void WriteBarChart(const TaskSummary& task, const std::filesystem::path& png) {
         Text(img, "n/a", {x + bar / 2, plot.br().y - 6}, 0.4, Align::kCenter, kMuted);
         continue;
       }
-      if (scale[m] <= 0) continue;
-      const auto y = [&](double v) { return YOf(plot, axis, std::max(0.0, v) / scale[m]); };
+      if (scale[m] <= 0) {  // every gripper scored 0: say so rather than draw nothing
+        Text(img, "0", {x + bar / 2, plot.br().y - 6}, 0.4, Align::kCenter, kMuted);
+        continue;
+      }
+      const auto y = [&](double v) {
+        return YOf(plot, axis, std::clamp(v / scale[m], 0.0, axis.hi));
+      };
       const cv::Rect box(cv::Point(x, y(spread->mean)), cv::Point(x + bar, plot.br().y));
       if (m == 2 && gripper.W20) {
         DrawMark(img, Mark::kHollowBar, cv::Rect(cv::Point(x, y(gripper.W20->mean)), box.br()),
