@@ -225,7 +225,7 @@ std::string SimModel::ObjectGeometryReport() const { return data_->object_report
 class SimWorkspace::Impl {
  public:
   explicit Impl(const SimModel& model);
-  EpisodeOutcome Run(const GraspRecord& grasp);
+  EpisodeOutcome Run(const GraspRecord& grasp, const std::vector<Eigen::Isometry3d>& approach);
 
  private:
   // A box of half extents `half` (m) as a convex hull with polyhedral features; owned here.
@@ -394,9 +394,34 @@ std::vector<Contact> Spread(std::vector<Contact> points) {
   return out;
 }
 
+// One pose per time step along `path`: `step` metres per step, a turn counted as the arc
+// that a point `reach` from the TCP sweeps. Starts with path.front(), ends with path.back().
+std::vector<Eigen::Isometry3d> ApproachPoses(const std::vector<Eigen::Isometry3d>& path,
+                                             double step, double reach) {
+  GE_DEMAND(!path.empty() && step > 0);
+  std::vector<Eigen::Isometry3d> poses{path.front()};
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Eigen::Isometry3d& a = path[k - 1];
+    const Eigen::Isometry3d& b = path[k];
+    const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+    const double length =
+        std::max((b.translation() - a.translation()).norm(), qa.angularDistance(qb) * reach);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
+    for (int i = 1; i <= n; ++i) {
+      const double f = static_cast<double>(i) / n;
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = qa.slerp(f, qb).toRotationMatrix();
+      X.translation() = (1 - f) * a.translation() + f * b.translation();
+      poses.push_back(i == n ? b : X);
+    }
+  }
+  return poses;
+}
+
 }  // namespace
 
-EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
+EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
+                                       const std::vector<Eigen::Isometry3d>& approach) {
   const SimParams& p = m_.params;
   const GripperDesign& g = m_.gripper;
   EpisodeOutcome out;
@@ -423,7 +448,13 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
   // The gripper: a kinematic base in frame G, two jaws on sliders along its y axis.
   const Eigen::Isometry3d X_WG = m_.X_WO * grasp.X_OG;
   const Eigen::Vector3d z_W = X_WG.linear().col(2);
-  const Eigen::Isometry3d X_WGpre = Eigen::Translation3d(-p.approach_distance * z_W) * X_WG;
+  const std::vector<Eigen::Isometry3d> approach_poses = ApproachPoses(
+      approach.empty()
+          ? std::vector<Eigen::Isometry3d>{Eigen::Translation3d(-p.approach_distance * z_W) * X_WG,
+                                           X_WG}
+          : approach,
+      p.approach_speed * p.time_step, g.JawLength() + g.tcp_offset);
+  const Eigen::Isometry3d& X_WGpre = approach_poses.front();
   const double opening = TargetOpening(g, grasp.width, m_.clearance);
   w.base = w.Add(base_shape_.get(), ToBt(X_WGpre), 0, btVector3(0, 0, 0), g.friction);
   w.base->setCollisionFlags(w.base->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
@@ -464,8 +495,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
 
   // --- Stepping, with the physics checks every step. ---------------------------------
   const double dt = p.time_step;
-  const int approach_steps =
-      std::max(1, static_cast<int>(std::ceil(p.approach_distance / p.approach_speed / dt)));
+  const int approach_steps = static_cast<int>(approach_poses.size()) - 1;
   const int max_steps = static_cast<int>(std::ceil(p.max_time / dt));
   auto speed = [](const btRigidBody* b) { return b->getLinearVelocity().length(); };
   // Calls visit(point, a_is_body0) for every point closer than kTouching between a and b.
@@ -611,10 +641,14 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
 
   // Approach with the jaws held open.
   for (int i = 1; i <= approach_steps; ++i) {
-    const double f = static_cast<double>(i) / approach_steps;
-    const Eigen::Isometry3d X = Eigen::Translation3d((1 - f) * -p.approach_distance * z_W) * X_WG;
-    if (!step(X, 0.0)) return *stopped();
+    // The jaws cannot turn by themselves (no rotational freedom): on a turning path they
+    // turn with the base, at its angular velocity.
+    const Eigen::AngleAxisd turn(approach_poses[i].linear() *
+                                 approach_poses[i - 1].linear().transpose());
+    for (btRigidBody* jaw : w.jaws) jaw->setAngularVelocity(ToBt(turn.angle() / dt * turn.axis()));
+    if (!step(approach_poses[i], 0.0)) return *stopped();
   }
+  for (btRigidBody* jaw : w.jaws) jaw->setAngularVelocity(btVector3(0, 0, 0));
   // Close until the jaws stall.
   phase = "closing";
   const int close_steps = static_cast<int>(std::ceil(p.close_timeout / dt));
@@ -696,6 +730,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp) {
 
 SimWorkspace::SimWorkspace(const SimModel& model) : impl_(std::make_unique<Impl>(model)) {}
 SimWorkspace::~SimWorkspace() = default;
-EpisodeOutcome SimWorkspace::Run(const GraspRecord& grasp) { return impl_->Run(grasp); }
+EpisodeOutcome SimWorkspace::Run(const GraspRecord& grasp,
+                                 const std::vector<Eigen::Isometry3d>& approach) {
+  return impl_->Run(grasp, approach);
+}
 
 }  // namespace ge::sim

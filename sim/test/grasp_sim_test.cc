@@ -69,6 +69,36 @@ TEST(GraspSimTest, FlatJawsLiftABoxFromTheTable) {
   }
 }
 
+// A planned approach: from 0.3 m up and 0.2 m aside, turned 30 degrees about the world
+// x axis, through a waypoint above the box, down onto the grasp.
+std::vector<Eigen::Isometry3d> TurningApproach(const Eigen::Isometry3d& X_WG) {
+  Eigen::Isometry3d start = X_WG;
+  start.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitX()) * X_WG.linear();
+  start.translation() += Eigen::Vector3d(0, 0.2, 0.3);
+  const Eigen::Isometry3d above = Eigen::Translation3d(0, 0, 0.1) * X_WG;
+  return {start, above, X_WG};
+}
+
+TEST(GraspSimTest, FollowsAGivenApproachPathAndStillLiftsTheBox) {
+  const TaskSpec task = TableTask(0.5);
+  const SimModel model(task, Flat(0.5, 50), SimParams{}, 0.01, "");
+  SimWorkspace ws(model);
+  const Eigen::Isometry3d X_WG = task.X_WO * TopGrasp().X_OG;
+  const EpisodeOutcome turning = ws.Run(TopGrasp(), TurningApproach(X_WG));
+  EXPECT_EQ(turning.record.outcome, Outcome::kSuccess) << turning.note;
+  EXPECT_NEAR(turning.X_WO_end.translation().z(), SimParams{}.lift_height, 0.01);
+  // The path is longer than the straight 0.3 m, so the approach takes more steps.
+  const EpisodeOutcome straight = ws.Run(TopGrasp());
+  EXPECT_EQ(straight.record.outcome, Outcome::kSuccess);
+  EXPECT_GT(turning.steps, straight.steps);
+  // The straight line given as a path is the default approach.
+  const Eigen::Isometry3d X_WGpre =
+      Eigen::Translation3d(0, 0, SimParams{}.approach_distance) * X_WG;
+  const EpisodeOutcome given = ws.Run(TopGrasp(), {X_WGpre, X_WG});
+  EXPECT_EQ(given.steps, straight.steps);
+  EXPECT_EQ(given.X_WO_end.matrix(), straight.X_WO_end.matrix());
+}
+
 TEST(GraspSimTest, FrictionlessJawsDropThePart) {
   const EpisodeOutcome out = Simulate(TableTask(0.5), Flat(0.0, 50));
   EXPECT_EQ(out.record.outcome, Outcome::kFailure);

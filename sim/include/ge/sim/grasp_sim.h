@@ -47,7 +47,10 @@ class SimWorkspace {
   explicit SimWorkspace(const SimModel& model);
   ~SimWorkspace();
 
-  EpisodeOutcome Run(const GraspRecord& grasp);
+  /// One episode of `grasp`. The open gripper comes in along `approach` (poses X_WG of the
+  /// gripper frame, the last one the grasp's) at the approach speed, or, when it is empty,
+  /// straight along its approach axis from the pre-approach distance.
+  EpisodeOutcome Run(const GraspRecord& grasp, const std::vector<Eigen::Isometry3d>& approach = {});
 
  private:
   class Impl;
