@@ -4,10 +4,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include "ge/collision/gripper_geometry.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/parallel.h"
 #include "ge/core/task_spec.h"
-#include "ge/grasp/gripper_geometry.h"
 #include "ge/grasp/sampler.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/grasp/target_check.h"
@@ -42,7 +42,7 @@ void BM_TargetCheck(benchmark::State& state) {
   const TaskSpec& t = Task();
   const grasp::SampleSet set =
       grasp::SampleGrasps(t.object, t.X_WO, t.approach, t.sampling, Gripper().max_opening, 1, 2);
-  const grasp::GripperGeometry geometry(Gripper());
+  const collision::GripperGeometry geometry(Gripper());
   const grasp::TargetChecker checker(t.object, geometry, t.sampling.clearance);
   for (auto _ : state) {
     benchmark::DoNotOptimize(grasp::FindTargets(set.grasps, checker, Threads(state)).size());

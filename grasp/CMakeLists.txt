@@ -1,5 +1,4 @@
 add_library(ge_grasp
-  src/gripper_geometry.cc
   src/sampler.cc
   src/target_check.cc
   src/se3_filter.cc)
@@ -8,7 +7,6 @@ target_include_directories(ge_grasp PUBLIC include PRIVATE src)
 target_link_libraries(ge_grasp PUBLIC ge::core ge::collision PRIVATE nanoflann::nanoflann Threads::Threads)
 
 ge_add_test(ge_grasp_test
-  test/gripper_geometry_test.cc
   test/sampler_test.cc
   test/target_check_test.cc
   test/se3_filter_test.cc)

@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "ge/collision/collision_world.h"
+#include "ge/collision/gripper_geometry.h"
 #include "ge/core/geometry.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/task_spec.h"
-#include "ge/grasp/gripper_geometry.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/grasp/target_check.h"
 #include "ge/store/store.h"
@@ -97,7 +97,7 @@ TEST_P(SampleEndToEnd, EveryStoredRecordHoldsUp) {
     const Eigen::Vector3d z_W = task.X_WO.linear() * g.X_OG.linear().col(2);
     ASSERT_LE(AngleBetween(z_W, task.approach.direction), task.approach.cone_angle + 1e-9);
   }
-  const grasp::GripperGeometry geometry(gripper);
+  const collision::GripperGeometry geometry(gripper);
   const grasp::TargetChecker checker(task.object, geometry, task.sampling.clearance);
   for (const GraspRecord& g : targets) ASSERT_FALSE(checker.Collides(g)) << g.id;
   for (const auto* filtered : {&filtered_samples, &filtered_targets}) {

@@ -9,18 +9,18 @@ namespace ge::grasp {
 
 class TargetChecker::Impl {
  public:
-  Impl(const ObjectModel& object, const GripperGeometry& gripper, double clearance)
+  Impl(const ObjectModel& object, const collision::GripperGeometry& gripper, double clearance)
       : gripper(gripper), clearance(clearance), caster(object.mesh) {
     world.Add(collision::Shape::FromMesh(object.mesh), Eigen::Isometry3d::Identity());
   }
 
-  const GripperGeometry& gripper;
+  const collision::GripperGeometry& gripper;
   double clearance;
   collision::CollisionWorld world;
   collision::RayCaster caster;
 };
 
-TargetChecker::TargetChecker(const ObjectModel& object, const GripperGeometry& gripper,
+TargetChecker::TargetChecker(const ObjectModel& object, const collision::GripperGeometry& gripper,
                              double clearance)
     : impl_(std::make_unique<Impl>(object, gripper, clearance)) {}
 

@@ -23,7 +23,7 @@ GraspRecord CubeGrasp(const Eigen::Vector3d& z_O) {
 
 TEST(TargetCheckTest, OpenJawsAroundACubeAreFreeButTheBaseIsNotAlways) {
   const ObjectModel cube = MakeObjectModel("cube", MakeBoxMesh({0.04, 0.04, 0.04}), 1, 0.5);
-  const GripperGeometry gripper(Standard());
+  const collision::GripperGeometry gripper(Standard());
   const TargetChecker checker(cube, gripper, 0.01);
   // From the top: the jaws straddle the cube with 5 mm to spare on each side.
   EXPECT_FALSE(checker.Collides(CubeGrasp({0, 0, -1})));
@@ -35,7 +35,7 @@ TEST(TargetCheckTest, OpenJawsAroundACubeAreFreeButTheBaseIsNotAlways) {
 TEST(TargetCheckTest, BaseAcrossALongBarCollides) {
   // The jaws clear a 30 mm bar, but the base behind them cuts right through it.
   const ObjectModel bar = MakeObjectModel("bar", MakeBoxMesh({0.03, 0.03, 0.4}), 1, 0.5);
-  const GripperGeometry gripper(Standard());
+  const collision::GripperGeometry gripper(Standard());
   const TargetChecker checker(bar, gripper, 0.01);
   GraspRecord g = CubeGrasp({0, 0, 1});
   g.p_O1 = {0.015, 0, 0};
@@ -49,7 +49,7 @@ TEST(TargetCheckTest, BaseAcrossALongBarCollides) {
 TEST(TargetCheckTest, PartSwallowedWholeIsCaught) {
   // A big closed box containing the whole gripper: no surface crossing at all.
   const ObjectModel block = MakeObjectModel("block", MakeBoxMesh({1, 1, 1}), 1, 0.5);
-  const GripperGeometry gripper(Standard());
+  const collision::GripperGeometry gripper(Standard());
   const TargetChecker checker(block, gripper, 0.01);
   EXPECT_TRUE(checker.Collides(CubeGrasp({0, 0, -1})));
 }
@@ -62,7 +62,7 @@ TEST(TargetCheckTest, OpeningIsWidthPlusClearanceCapped) {
 
 TEST(TargetCheckTest, FindTargetsKeepsOrderAndDropsColliders) {
   const ObjectModel cube = MakeObjectModel("cube", MakeBoxMesh({0.04, 0.04, 0.04}), 1, 0.5);
-  const GripperGeometry gripper(Standard());
+  const collision::GripperGeometry gripper(Standard());
   const TargetChecker checker(cube, gripper, 0.01);
   std::vector<GraspRecord> samples = {CubeGrasp({0, 0, -1}), CubeGrasp({0, 0, -1})};
   samples[0].id = 4;

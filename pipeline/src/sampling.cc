@@ -4,7 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "ge/grasp/gripper_geometry.h"
+#include "ge/collision/gripper_geometry.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/grasp/target_check.h"
 #include "ge/store/store.h"
@@ -49,7 +49,7 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
   }
   {
     const Stopwatch clock;
-    const grasp::GripperGeometry geometry(gripper);
+    const collision::GripperGeometry geometry(gripper);
     const grasp::TargetChecker checker(task.object, geometry, task.sampling.clearance);
     db.targets = grasp::FindTargets(db.samples, checker, threads);
     record("targets", db.targets, clock);

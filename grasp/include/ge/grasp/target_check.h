@@ -2,16 +2,17 @@
 
 #include <vector>
 
+#include "ge/collision/gripper_geometry.h"
 #include "ge/core/grasp.h"
 #include "ge/core/object_model.h"
-#include "ge/grasp/gripper_geometry.h"
 
 namespace ge::grasp {
 
 /// Checks placements of the open gripper against one part, in the part's frame.
 class TargetChecker {
  public:
-  TargetChecker(const ObjectModel& object, const GripperGeometry& gripper, double clearance);
+  TargetChecker(const ObjectModel& object, const collision::GripperGeometry& gripper,
+                double clearance);
   ~TargetChecker();
 
   /// True when the open gripper at the grasp touches or is swallowed by the part.

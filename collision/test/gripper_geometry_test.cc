@@ -1,9 +1,9 @@
-#include "ge/grasp/gripper_geometry.h"
+#include "ge/collision/gripper_geometry.h"
 
 #include "ge/core/reference.h"
 #include "gtest/gtest.h"
 
-namespace ge::grasp {
+namespace ge::collision {
 namespace {
 
 GripperDesign Standard() { return ReferenceGrippers()[0]; }  // a: 100 x 20 x 25 mm
@@ -48,4 +48,4 @@ TEST(GripperGeometryTest, PlacesThreePartsWithInteriorPointsInside) {
 }
 
 }  // namespace
-}  // namespace ge::grasp
+}  // namespace ge::collision
