@@ -28,3 +28,10 @@ target_link_libraries(ge_bullet INTERFACE ${GE_HACD_LIBRARY} ${BULLET_LIBRARIES}
 
 # The study's plots (app) and, later, depth images (scene_capture).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+# OMPL's config gives variables only: wrap them in one imported target (planning links it
+# PRIVATE). Its libraries name unversioned Boost .so files, hence the libboost-*-dev packages.
+find_package(ompl 1.5 REQUIRED)
+add_library(ge_ompl INTERFACE IMPORTED)
+target_include_directories(ge_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(ge_ompl INTERFACE ${OMPL_LIBRARIES})

@@ -10,7 +10,8 @@ declare -A allowed=(
   [metrics]="ge/core/|ge/metrics/"
   [store]="ge/core/|ge/store/"
   [sim]="ge/core/|ge/sim/"
-  [pipeline]="ge/core/|ge/collision/|ge/grasp/|ge/metrics/|ge/sim/|ge/store/|ge/pipeline/"
+  [planning]="ge/core/|ge/collision/|ge/planning/"
+  [pipeline]="ge/core/|ge/collision/|ge/grasp/|ge/metrics/|ge/planning/|ge/sim/|ge/store/|ge/pipeline/"
 )
 status=0
 for module in "${!allowed[@]}"; do
