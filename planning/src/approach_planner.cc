@@ -245,6 +245,7 @@ void PlannerParams::ValidateOrThrow() const {
     if (!ok) throw InputError("planning." + std::string(field) + " (" + value + ") must " + must);
   };
   require(time_budget > 0, "time_budget", std::to_string(time_budget), "be positive (s)");
+  require(max_iterations >= 1, "max_iterations", std::to_string(max_iterations), "be at least 1");
   require(planner == "rrtconnect" || planner == "rrt", "planner", planner,
           "be one of rrtconnect, rrt");
   require(resolution > 0, "resolution", std::to_string(resolution), "be positive (m)");
@@ -464,12 +465,15 @@ class ApproachPlanner::Impl {
     planner->setProblemDefinition(pdef);
     const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                                 std::chrono::duration<double>(params_.time_budget));
-    const ob::PlannerStatus status =
-        planner->solve(ob::PlannerTerminationCondition([&] { return Clock::now() > deadline; }));
+    // The planner asks once per iteration. Counting iterations, not time, keeps the verdict
+    // the same on a loaded or a slower machine; the clock only guards against a stall.
+    int iterations = 0;
+    const ob::PlannerStatus status = planner->solve(ob::PlannerTerminationCondition(
+        [&] { return ++iterations > params_.max_iterations || Clock::now() > deadline; }));
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       return {PlanStatus::kNoPathInTime,
               params_.planner + " found no path from " + from + " within " +
-                  std::to_string(params_.time_budget) + " s",
+                  std::to_string(std::min(iterations, params_.max_iterations)) + " iterations",
               {}};
     }
 

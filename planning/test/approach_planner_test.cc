@@ -55,7 +55,7 @@ Eigen::Isometry3d NominalStart(const TaskSpec& task, const GraspRecord& g) {
 
 PlannerParams Generous() {
   PlannerParams params;
-  params.time_budget = 2.0;  // far above the ~10 ms needed: the tests must not depend on load
+  params.max_iterations = 50'000;  // far above the few hundred needed
   return params;
 }
 
@@ -115,12 +115,11 @@ TEST(ApproachPlannerTest, EnclosedPartHasNoPath) {
   wall({0.01, 0.42, 0.26}, {-0.205, 0, 0.125});
   wall({0.42, 0.01, 0.26}, {0, 0.205, 0.125});
   wall({0.42, 0.01, 0.26}, {0, -0.205, 0.125});
-  PlannerParams params;
-  params.time_budget = 0.05;
-  const ApproachPlanner planner(task, ReferenceGrippers()[0], params);
+  const ApproachPlanner planner(task, ReferenceGrippers()[0], PlannerParams{});
   const PlanResult r = planner.Plan(TopGrasp(0.08, 0), 1);
   EXPECT_EQ(r.status, PlanStatus::kNoPathInTime) << r.message;
   EXPECT_THAT(r.message, HasSubstr("no path"));
+  EXPECT_THAT(r.message, HasSubstr("within 5000 iterations"));
   EXPECT_TRUE(r.path.empty());
   EXPECT_LT(r.seconds, 0.5);
 }
@@ -225,6 +224,9 @@ TEST(PlannerParamsTest, RejectsBadValuesNamingTheField) {
   p = PlannerParams{};
   p.time_budget = -1;
   EXPECT_THAT(message(p), HasSubstr("planning.time_budget (-1.000000) must be positive"));
+  p = PlannerParams{};
+  p.max_iterations = 0;
+  EXPECT_THAT(message(p), HasSubstr("planning.max_iterations (0) must be at least 1"));
   p = PlannerParams{};
   p.planner = "prm";
   EXPECT_THAT(message(p), HasSubstr("planning.planner (prm) must be one of rrtconnect, rrt"));

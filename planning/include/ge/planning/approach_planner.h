@@ -15,7 +15,8 @@
 namespace ge::planning {
 
 struct PlannerParams {
-  double time_budget{0.05};           // s per target for the sampling planner
+  int max_iterations{5000};           // of the sampling planner per target (~0.1 s here)
+  double time_budget{1.0};            // s per target: a guard only, the iterations decide
   std::string planner{"rrtconnect"};  // rrtconnect | rrt
   double resolution{0.002};           // m, largest motion of any gripper point between checks
   double workspace_margin{0.3};       // m, SE(3) position bounds around start and goal
@@ -46,8 +47,7 @@ struct PlanResult {
 ///
 /// Threads: build once per (task, gripper) and call Plan() from any number of threads at
 /// once; every call builds its own OMPL objects. The result depends only on the target and
-/// the seed, unless the planner finds its path close to the time budget (a slower machine may
-/// then run out of time where a faster one did not).
+/// the seed (the planner's budget is counted in iterations), unless the time guard stops it.
 class ApproachPlanner {
  public:
   /// Keeps references to nothing: `task` and `gripper` are copied into collision geometry.
