@@ -16,6 +16,7 @@ namespace {
 
 struct EvaluateOptions : RunOptions {
   bool example{false};
+  std::string approach{"planned"};
 };
 
 nlohmann::ordered_json Optional(const std::optional<double>& x) {
@@ -60,6 +61,7 @@ nlohmann::ordered_json ReportJson(const TaskSpec& task, const Scored& s,
             {"W20", Optional(m.wrench_top20)}}},
           {"unstable_share", episodes > 0 ? c.num_unstable / episodes : 0.0},
           {"simulated_steps", s.evaluation.simulated_steps},
+          {"approach", ApproachJson(s.evaluation.approach)},
           {"timings_s", s.evaluation.seconds}};
 }
 
@@ -109,6 +111,15 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
                 static_cast<long long>(c.num_success), static_cast<long long>(c.num_interference),
                 static_cast<long long>(c.num_failure), static_cast<long long>(c.num_unstable));
   }
+  for (const Scored& s : scored) {
+    const pipeline::ApproachSummary& a = s.evaluation.approach;
+    std::printf(
+        "%-20s approach: %lld straight, %lld planned, %lld unreachable; planning %.2f ms "
+        "median, %.2f ms p90 per target, %.1f %% of the time\n",
+        s.gripper.c_str(), static_cast<long long>(a.straight), static_cast<long long>(a.planned),
+        static_cast<long long>(a.unreachable), 1e3 * a.median_seconds, 1e3 * a.p90_seconds,
+        100 * a.share);
+  }
 }
 
 void RunEvaluate(const EvaluateOptions& options) {
@@ -131,8 +142,10 @@ void RunEvaluate(const EvaluateOptions& options) {
   eval.seed = seed;
   eval.threads = options.Threads();
   eval.cache_dir = sim::DefaultCacheDir();
+  eval.plan_approach = options.approach == "planned";
   nlohmann::ordered_json settings = SamplingSettingsJson(options, task, seed);
   settings["threads"] = eval.threads;
+  settings["approach"] = options.approach;
   settings["simulation"] = SimulationJson(task.simulation, eval.wrench);
 
   std::unique_ptr<store::Store> db;
@@ -177,6 +190,10 @@ void AddEvaluateCommand(CLI::App* app) {
   cmd->add_flag("--example", options->example,
                 "the built-in table scene (nine cylinders, top approach within 45 deg) with "
                 "the seven reference grippers; needs no files (default 500 samples)");
+  cmd->add_option("--approach", options->approach,
+                  "planned: plan each approach inside the cone, targets without a path are "
+                  "unreachable; straight: every target along its own approach axis")
+      ->check(CLI::IsMember({"planned", "straight"}));
   cmd->callback([options] { RunEvaluate(*options); });
 }
 

@@ -103,10 +103,21 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
                "distance)"}};
 }
 
+nlohmann::ordered_json ApproachJson(const pipeline::ApproachSummary& a) {
+  return {{"straight", a.straight},
+          {"planned", a.planned},
+          {"unreachable", a.unreachable},
+          {"planning_time_per_target_s", {{"median", a.median_seconds}, {"p90", a.p90_seconds}}},
+          {"planning_share_of_time", a.share}};
+}
+
 nlohmann::ordered_json RunSummaryJson(const pipeline::Evaluation& e) {
   nlohmann::ordered_json counts = CountsJson(e.databases);
   counts["sampler_exhausted"] = e.databases.sampler_exhausted;
+  counts["straight"] = e.approach.straight;
+  counts["planned"] = e.approach.planned;
   return {{"counts", counts},
+          {"approach", ApproachJson(e.approach)},
           {"collision_geometry", e.object_geometry},
           {"resumed_episodes", e.resumed_episodes},
           {"simulated_steps", e.simulated_steps},

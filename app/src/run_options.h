@@ -41,6 +41,8 @@ nlohmann::ordered_json ObjectJson(const ObjectModel& object);
 nlohmann::ordered_json CountsJson(const pipeline::GraspDatabases& db);
 /// The simulation settings and the models behind the verdicts, for the reports.
 nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w);
+/// Straight / planned / unreachable counts and the planning time.
+nlohmann::ordered_json ApproachJson(const pipeline::ApproachSummary& a);
 /// What a finished evaluation found beyond its stored rows (the store's run summary).
 nlohmann::ordered_json RunSummaryJson(const pipeline::Evaluation& e);
 

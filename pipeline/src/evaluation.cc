@@ -1,5 +1,7 @@
 #include "ge/pipeline/evaluation.h"
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <unordered_map>
@@ -32,6 +34,19 @@ std::vector<std::optional<EpisodeRecord>> StoredEpisodes(const store::Store& sto
   return episodes;
 }
 
+// The q-quantile (0..1) of `values` by the nearest rank; 0 for none.
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0;
+  const std::size_t k =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(q * values.size()))) - 1;
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[k];
+}
+
+bool Reachable(planning::PlanStatus s) {
+  return s == planning::PlanStatus::kStraight || s == planning::PlanStatus::kPlanned;
+}
+
 }  // namespace
 
 Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
@@ -55,14 +70,36 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
     options.progress->episodes_total = n;
   }
 
+  const std::optional<planning::ApproachPlanner> planner =
+      options.plan_approach
+          ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, options.planner)
+          : std::nullopt;
+  // Every target is planned, resumed ones too (it is cheap and deterministic), so that the
+  // counts cover the whole evaluation.
+  std::vector<std::optional<planning::PlanStatus>> plans(n);
+  std::vector<double> plan_seconds(n), sim_seconds(n);
+
   internal::EpisodeWriter writer(store, run);
   std::vector<std::int64_t> steps(n);
   std::vector<std::unique_ptr<sim::SimWorkspace>> workspaces(std::max(1, options.threads));
   const Eigen::Vector3d& com = task.object.mass_properties.com;
   ParallelFor(0, n, options.threads, [&](int worker, std::int64_t i) {
-    if (episodes[i] || (options.stop && *options.stop) || writer.failed()) return;
+    if ((options.stop && *options.stop) || writer.failed()) return;
+    planning::PlanResult plan{planning::PlanStatus::kStraight, "", {}, 0};
+    if (planner) plan = planner->Plan(targets[i], options.seed);
+    plans[i] = plan.status;
+    plan_seconds[i] = plan.seconds;
+    if (episodes[i]) return;
+    if (!Reachable(plan.status)) {
+      episodes[i] = EpisodeRecord{targets[i].id, Outcome::kFailure, FailureReason::kUnreachable};
+      writer.Add(*episodes[i]);
+      if (options.progress) ++options.progress->episodes_done;
+      return;
+    }
     if (!workspaces[worker]) workspaces[worker] = std::make_unique<sim::SimWorkspace>(model);
-    sim::EpisodeOutcome out = workspaces[worker]->Run(targets[i]);
+    const internal::Stopwatch episode_clock;
+    sim::EpisodeOutcome out = workspaces[worker]->Run(targets[i], plan.path);
+    sim_seconds[i] = episode_clock.Seconds();
     EpisodeRecord& rec = out.record;
     if (rec.outcome == Outcome::kSuccess || rec.outcome == Outcome::kInterference) {
       rec.epsilon = metrics::FerrariCannyEpsilon(out.contacts, com, task.object.torque_radius,
@@ -80,6 +117,21 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   writer.Finish();
 
   for (std::int64_t s : steps) e.simulated_steps += s;
+  std::vector<double> planned_seconds;
+  double plan_total = 0, sim_total = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!plans[i]) continue;
+    const planning::PlanStatus status = *plans[i];
+    ++(status == planning::PlanStatus::kStraight ? e.approach.straight
+       : Reachable(status)                       ? e.approach.planned
+                                                 : e.approach.unreachable);
+    planned_seconds.push_back(plan_seconds[i]);
+    plan_total += plan_seconds[i];
+    sim_total += sim_seconds[i];
+  }
+  e.approach.median_seconds = Quantile(planned_seconds, 0.5);
+  e.approach.p90_seconds = Quantile(planned_seconds, 0.9);
+  e.approach.share = plan_total + sim_total > 0 ? plan_total / (plan_total + sim_total) : 0;
   for (const auto& episode : episodes) {
     if (episode) {
       e.episodes.push_back(*episode);

@@ -52,7 +52,9 @@ TEST(EvaluationTest, AJawThickerThanTheGapsHitsTheNeighbours) {
   const Evaluation flat = EvaluateOnTwoThreads(ExampleTableTask(150), Reference("c_flat"));
   auto hits = [](const Evaluation& e) {
     std::int64_t n = e.metrics.counts.num_interference;
-    for (FailureReason r : {FailureReason::kBlocked, FailureReason::kFixedCollision}) {
+    // With the approach planned, a gripper that cannot fit at the grasp is unreachable.
+    for (FailureReason r :
+         {FailureReason::kBlocked, FailureReason::kFixedCollision, FailureReason::kUnreachable}) {
       const auto it = e.metrics.counts.by_reason.find(r);
       if (it != e.metrics.counts.by_reason.end()) n += it->second;
     }

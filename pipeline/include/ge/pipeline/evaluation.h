@@ -9,6 +9,7 @@
 #include "ge/metrics/gripper_metrics.h"
 #include "ge/metrics/wrench_quality.h"
 #include "ge/pipeline/sampling.h"
+#include "ge/planning/approach_planner.h"
 #include "ge/sim/grasp_sim.h"
 
 namespace ge::pipeline {
@@ -26,9 +27,23 @@ struct EvaluationOptions {
   /// Epsilon from the simulated contacts: <= 3 points per jaw patch with 6-edge cones.
   metrics::WrenchParams wrench{6};
   std::string cache_dir;  // convex decompositions; "" for none
+  /// Plan each target's approach inside the cone (targets without a path are unreachable
+  /// failures, not simulated); false: every target straight along its approach axis.
+  bool plan_approach{true};
+  planning::PlannerParams planner;
   /// Once it reads true, no further episode starts (those running finish and are kept).
   const std::atomic<bool>* stop{nullptr};
   Progress* progress{nullptr};
+};
+
+/// How the targets' approaches were planned, over every filtered target.
+struct ApproachSummary {
+  std::int64_t straight{0};
+  std::int64_t planned{0};
+  std::int64_t unreachable{0};
+  double median_seconds{0};  // planning time per target
+  double p90_seconds{0};
+  double share{0};  // of the planning and simulation time of this call, summed over targets
 };
 
 /// One gripper on one task, sampled, simulated and scored (SPEC §2).
@@ -39,6 +54,7 @@ struct Evaluation {
   /// count those as failures.
   bool complete{true};
   std::int64_t resumed_episodes{0};  // found in the store, not simulated again
+  ApproachSummary approach;
   metrics::GripperMetrics metrics;
   std::int64_t simulated_steps{0};        // of the episodes simulated in this call
   std::string object_geometry;            // how the part's collision geometry was built
