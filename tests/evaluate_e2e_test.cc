@@ -67,6 +67,30 @@ TEST(EvaluateBelt, RotorCapSameForOneAndTwoThreads) {
   EXPECT_EQ(report["counts"]["episodes"].get<int>(),
             report["counts"]["filtered_targets"].get<int>());
   EXPECT_FALSE(report["metrics"]["S"].is_null());
+  // Every target was planned: straight, planned or unreachable.
+  const auto& approach = report["approach"];
+  EXPECT_EQ(approach["straight"].get<int>() + approach["planned"].get<int>() +
+                approach["unreachable"].get<int>(),
+            report["counts"]["filtered_targets"].get<int>());
+  EXPECT_GT(approach["straight"].get<int>(), 0);
+}
+
+// Under the low shelf, straight approaches cross the board; planned ones bend around it.
+TEST(EvaluateShelf, PlannedApproachesReachWhatStraightOnesCannot) {
+  testing::TempDir dir;
+  const std::string args =
+      "evaluate --task data/tasks/table_shelf.yaml --gripper data/grippers/c_flat.yaml "
+      "--samples 120 --out ";
+  std::string straight_out, planned_out;
+  ASSERT_EQ(RunCli(args + dir.Path("straight") + " --approach straight", &straight_out), 0)
+      << straight_out;
+  ASSERT_EQ(RunCli(args + dir.Path("planned"), &planned_out), 0) << planned_out;
+  const nlohmann::json straight = nlohmann::json::parse(ReadFile(dir.Path("straight/report.json")));
+  const nlohmann::json planned = nlohmann::json::parse(ReadFile(dir.Path("planned/report.json")));
+  EXPECT_EQ(straight["approach"]["straight"], straight["counts"]["filtered_targets"]);
+  EXPECT_GT(planned["approach"]["planned"].get<int>(), 0);
+  EXPECT_GT(planned["counts"]["success"].get<int>(), 2 * straight["counts"]["success"].get<int>());
+  EXPECT_GT(planned["metrics"]["S"].get<double>(), straight["metrics"]["S"].get<double>());
 }
 
 TEST(EvaluateBadInput, ExampleTakesNoFiles) {
