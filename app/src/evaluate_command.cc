@@ -16,7 +16,7 @@ namespace {
 
 struct EvaluateOptions : RunOptions {
   bool example{false};
-  std::string approach{"planned"};
+  std::string approach;  // "" : the task's planning.enabled
 };
 
 nlohmann::ordered_json Optional(const std::optional<double>& x) {
@@ -130,9 +130,10 @@ void RunEvaluate(const EvaluateOptions& options) {
       (options.task.empty() || options.gripper.empty() || options.out.empty())) {
     ThrowInputError({"command line"}, "evaluate needs --task, --gripper and --out (or --example)");
   }
-  const TaskSpec task = options.example
-                            ? ExampleTableTask(options.samples > 0 ? options.samples : 500)
-                            : options.LoadTask();
+  TaskSpec task = options.example ? ExampleTableTask(options.samples > 0 ? options.samples : 500)
+                                  : options.LoadTask();
+  // --approach is given: it overrides the task's planning.enabled.
+  if (!options.approach.empty()) task.planning.enabled = options.approach == "planned";
   const std::vector<GripperDesign> grippers =
       options.example ? ReferenceGrippers()
                       : std::vector<GripperDesign>{LoadGripperFile(options.gripper)};
@@ -142,10 +143,9 @@ void RunEvaluate(const EvaluateOptions& options) {
   eval.seed = seed;
   eval.threads = options.Threads();
   eval.cache_dir = sim::DefaultCacheDir();
-  eval.plan_approach = options.approach == "planned";
   nlohmann::ordered_json settings = SamplingSettingsJson(options, task, seed);
   settings["threads"] = eval.threads;
-  settings["approach"] = options.approach;
+  settings["approach"] = task.planning.enabled ? "planned" : "straight";
   settings["simulation"] = SimulationJson(task.simulation, eval.wrench);
 
   std::unique_ptr<store::Store> db;
@@ -192,7 +192,8 @@ void AddEvaluateCommand(CLI::App* app) {
                 "the seven reference grippers; needs no files (default 500 samples)");
   cmd->add_option("--approach", options->approach,
                   "planned: plan each approach inside the cone, targets without a path are "
-                  "unreachable; straight: every target along its own approach axis")
+                  "unreachable; straight: every target along its own approach axis "
+                  "(default: the task's planning.enabled, true unless set)")
       ->check(CLI::IsMember({"planned", "straight"}));
   cmd->callback([options] { RunEvaluate(*options); });
 }

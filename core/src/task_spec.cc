@@ -113,6 +113,19 @@ void SimParams::ValidateOrThrow() const {
   require(jaw_mass > 0, "jaw_mass", jaw_mass, "be positive");
 }
 
+void PlanningParams::ValidateOrThrow() const {
+  auto require = [](bool ok, const char* field, const std::string& value, const char* must) {
+    if (!ok) throw InputError("planning." + std::string(field) + " (" + value + ") must " + must);
+  };
+  require(time_budget > 0, "time_budget", std::to_string(time_budget), "be positive (s)");
+  require(max_iterations >= 1, "max_iterations", std::to_string(max_iterations), "be at least 1");
+  require(planner == "rrtconnect" || planner == "rrt", "planner", planner,
+          "be one of rrtconnect, rrt");
+  require(resolution > 0, "resolution", std::to_string(resolution), "be positive (m)");
+  require(workspace_margin >= 0, "workspace_margin", std::to_string(workspace_margin),
+          "be zero or more (m)");
+}
+
 TaskSpec LoadTaskFile(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   MapReader in(path, root);
@@ -192,6 +205,25 @@ TaskSpec LoadTaskFile(const std::string& path) {
       sp.ValidateOrThrow();
     } catch (const InputError& e) {
       // The checks name the field; the file and line come from here.
+      ThrowInputError(internal::LocationOf(in.file(), s->node()), e.what());
+    }
+    s->Finish();
+  }
+  if (std::optional<MapReader> s = in.MaybeMap("planning")) {
+    PlanningParams& pp = task.planning;
+    const YAML::Node enabled = s->Child("enabled");
+    if (enabled.IsDefined()) {
+      s->Require(enabled.IsScalar() && YAML::convert<bool>::decode(enabled, pp.enabled), "enabled",
+                 "be true or false");
+    }
+    pp.planner = s->Choice("planner", {"rrtconnect", "rrt"}, pp.planner);
+    pp.max_iterations = static_cast<int>(s->Integer("max_iterations", pp.max_iterations));
+    pp.time_budget = s->Number("time_budget", pp.time_budget);
+    pp.resolution = s->Length("resolution", pp.resolution);
+    pp.workspace_margin = s->Length("workspace_margin", pp.workspace_margin);
+    try {
+      pp.ValidateOrThrow();
+    } catch (const InputError& e) {
       ThrowInputError(internal::LocationOf(in.file(), s->node()), e.what());
     }
     s->Finish();

@@ -93,6 +93,24 @@ TEST_F(TaskSpecTest, SimulationSettingsAreReadAndChecked) {
               ThrowsMessage<InputError>(HasSubstr("did you mean simulation.hold_time?")));
 }
 
+TEST_F(TaskSpecTest, PlanningSettingsAreReadAndChecked) {
+  EXPECT_TRUE(LoadTaskFile(Task("object: parts/cap.yaml\n")).planning.enabled);
+  const TaskSpec task = LoadTaskFile(
+      Task("object: parts/cap.yaml\nplanning: {enabled: false, planner: rrt, max_iterations: 9, "
+           "resolution_mm: 1}\n"));
+  EXPECT_FALSE(task.planning.enabled);
+  EXPECT_EQ(task.planning.planner, "rrt");
+  EXPECT_EQ(task.planning.max_iterations, 9);
+  EXPECT_NEAR(task.planning.resolution, 0.001, 1e-15);
+  const std::string bad = Task("object: parts/cap.yaml\nplanning: {max_iterations: 0}\n");
+  EXPECT_THAT([&] { LoadTaskFile(bad); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("task.yaml:2:11: planning.max_iterations (0) must be at least 1")));
+  const std::string planner = Task("object: parts/cap.yaml\nplanning: {planner: prm}\n");
+  EXPECT_THAT([&] { LoadTaskFile(planner); },
+              ThrowsMessage<InputError>(HasSubstr("planning.planner (prm) must be one of")));
+}
+
 TEST_F(TaskSpecTest, InlineObjectResolvesItsMeshBesideTheTask) {
   const TaskSpec task = LoadTaskFile(
       Task("object:\n  name: inline\n  mesh: " + testing::SharedData("meshes/rotorcap.stl") +

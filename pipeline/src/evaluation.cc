@@ -70,9 +70,10 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
     options.progress->episodes_total = n;
   }
 
+  // With task.planning disabled, every target goes straight along its own axis.
   const std::optional<planning::ApproachPlanner> planner =
-      options.plan_approach
-          ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, options.planner)
+      task.planning.enabled
+          ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, task.planning)
           : std::nullopt;
   // Every target is planned, resumed ones too (it is cheap and deterministic), so that the
   // counts cover the whole evaluation.

@@ -240,19 +240,6 @@ std::string Degrees(double rad) { return std::to_string(rad * 180 / M_PI) + " de
 
 }  // namespace
 
-void PlannerParams::ValidateOrThrow() const {
-  auto require = [](bool ok, const char* field, const std::string& value, const char* must) {
-    if (!ok) throw InputError("planning." + std::string(field) + " (" + value + ") must " + must);
-  };
-  require(time_budget > 0, "time_budget", std::to_string(time_budget), "be positive (s)");
-  require(max_iterations >= 1, "max_iterations", std::to_string(max_iterations), "be at least 1");
-  require(planner == "rrtconnect" || planner == "rrt", "planner", planner,
-          "be one of rrtconnect, rrt");
-  require(resolution > 0, "resolution", std::to_string(resolution), "be positive (m)");
-  require(workspace_margin >= 0, "workspace_margin", std::to_string(workspace_margin),
-          "be zero or more (m)");
-}
-
 std::string_view ToString(PlanStatus status) {
   switch (status) {
     case PlanStatus::kStraight:

@@ -82,6 +82,18 @@ struct SimParams {
   void ValidateOrThrow() const;
 };
 
+/// Planning of each target's approach inside the cone (ge::planning).
+struct PlanningParams {
+  bool enabled{true};                 // false: every target straight along its own axis
+  int max_iterations{5000};           // of the sampling planner per target (~0.1 s here)
+  double time_budget{10.0};           // s per target: a guard only, the iterations decide
+  std::string planner{"rrtconnect"};  // rrtconnect | rrt
+  double resolution{0.002};           // m, largest motion of any gripper point between checks
+  double workspace_margin{0.3};       // m, SE(3) position bounds around start and goal
+  /// Throws InputError naming the field and its value.
+  void ValidateOrThrow() const;
+};
+
 struct TaskSpec {
   std::string name;
   std::string source;  // the task file, or "built-in"
@@ -94,6 +106,7 @@ struct TaskSpec {
   SamplerParams sampling;
   FilterParams filter;
   SimParams simulation;
+  PlanningParams planning;
   std::uint64_t seed{0};
 };
 

@@ -27,10 +27,6 @@ struct EvaluationOptions {
   /// Epsilon from the simulated contacts: <= 3 points per jaw patch with 6-edge cones.
   metrics::WrenchParams wrench{6};
   std::string cache_dir;  // convex decompositions; "" for none
-  /// Plan each target's approach inside the cone (targets without a path are unreachable
-  /// failures, not simulated); false: every target straight along its approach axis.
-  bool plan_approach{true};
-  planning::PlannerParams planner;
   /// Once it reads true, no further episode starts (those running finish and are kept).
   const std::atomic<bool>* stop{nullptr};
   Progress* progress{nullptr};

@@ -14,15 +14,8 @@
 
 namespace ge::planning {
 
-struct PlannerParams {
-  int max_iterations{5000};           // of the sampling planner per target (~0.1 s here)
-  double time_budget{10.0};           // s per target: a guard only, the iterations decide
-  std::string planner{"rrtconnect"};  // rrtconnect | rrt
-  double resolution{0.002};           // m, largest motion of any gripper point between checks
-  double workspace_margin{0.3};       // m, SE(3) position bounds around start and goal
-  /// Throws InputError naming the field and its value.
-  void ValidateOrThrow() const;
-};
+/// The planner's settings live in the task (its `planning:` section).
+using PlannerParams = PlanningParams;
 
 enum class PlanStatus { kStraight, kPlanned, kNoPathInTime, kInvalidStart, kInvalidGoal };
 
