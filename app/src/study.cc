@@ -4,6 +4,7 @@
 #include <iterator>
 
 #include "ge/core/error.h"
+#include "ge/core/hash.h"
 #include "ge/pipeline/evaluation.h"
 #include "output.h"
 #include "progress.h"
@@ -15,9 +16,9 @@ namespace {
 std::uint64_t FileDigest(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::string bytes{std::istreambuf_iterator<char>(in), {}};
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a
-  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
+  Fnv1a h;
+  h.Add(bytes.data(), bytes.size());
+  return h.value();
 }
 
 }  // namespace

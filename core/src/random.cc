@@ -1,7 +1,6 @@
 #include "ge/core/random.h"
 
 namespace ge {
-namespace {
 
 std::uint64_t SplitMix64(std::uint64_t* x) {
   std::uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
@@ -9,6 +8,8 @@ std::uint64_t SplitMix64(std::uint64_t* x) {
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
 }
+
+namespace {
 
 std::uint64_t RotateLeft(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 

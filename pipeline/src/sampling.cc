@@ -1,10 +1,10 @@
 #include "ge/pipeline/sampling.h"
 
-#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
 #include "ge/collision/gripper_geometry.h"
+#include "ge/core/hash.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/grasp/target_check.h"
 #include "ge/store/store.h"
@@ -26,9 +26,8 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
                     const Stopwatch& clock) {
     db.seconds[stage] = clock.Seconds();
     if (!store) return;
-    const auto it = std::find_if(written.begin(), written.end(),
-                                 [&](const store::StageInfo& s) { return s.name == stage; });
-    if (it == written.end()) {
+    const store::StageInfo* it = store::FindStage(written, stage);
+    if (!it) {
       store->WriteGraspStage(run, stage, grasps, db.seconds[stage]);
     } else if (it->count != static_cast<std::int64_t>(grasps.size())) {
       throw std::runtime_error("run " + std::to_string(run) + " of the store holds " +
@@ -68,20 +67,16 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
 }
 
 std::uint64_t Digest(const std::vector<GraspRecord>& grasps) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  auto mix = [&h](const void* data, size_t n) {
-    const unsigned char* bytes = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 0x100000001b3ULL;
-  };
+  Fnv1a h;
   for (const GraspRecord& g : grasps) {
-    mix(&g.id, sizeof g.id);
+    h.AddValue(g.id);
     for (const Eigen::Vector3d* v : {&g.p_O1, &g.n_O1, &g.p_O2, &g.n_O2}) {
-      mix(v->data(), 3 * sizeof(double));
+      h.Add(v->data(), 3 * sizeof(double));
     }
-    mix(&g.width, sizeof g.width);
-    mix(g.X_OG.matrix().data(), 16 * sizeof(double));
+    h.AddValue(g.width);
+    h.Add(g.X_OG.matrix().data(), 16 * sizeof(double));
   }
-  return h;
+  return h.value();
 }
 
 }  // namespace ge::pipeline

@@ -26,6 +26,7 @@
 #include "ge/collision/ray_caster.h"
 #include "ge/core/error.h"
 #include "ge/core/geometry.h"
+#include "ge/core/random.h"
 
 namespace ge::planning {
 namespace {
@@ -44,23 +45,11 @@ constexpr unsigned kShortcutSteps = 100;
 // Rings of alternative start directions in the cone, ring k holding 6k directions.
 constexpr int kStartRings = 4;
 
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+// SplitMix64 of a value (it advances a copy).
+std::uint64_t Mixed(std::uint64_t x) { return SplitMix64(&x); }
 
 std::uint_fast32_t SubSeed(std::uint64_t stream, std::uint64_t index) {
-  return static_cast<std::uint_fast32_t>(SplitMix64(stream + index) >> 32);
-}
-
-Pose Interpolate(const Pose& a, const Pose& b, double t) {
-  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-  Pose X = Pose::Identity();
-  X.linear() = qa.slerp(t, qb).toRotationMatrix();
-  X.translation() = (1 - t) * a.translation() + t * b.translation();
-  return X;
+  return static_cast<std::uint_fast32_t>(Mixed(stream + index) >> 32);
 }
 
 // Steps so that no point within `reach` of the TCP moves more than `resolution` per step:
@@ -408,7 +397,7 @@ class ApproachPlanner::Impl {
     if (SegmentIsValid(*start, X_WG, reach_, params_.resolution, valid)) {
       return {PlanStatus::kStraight, "straight line from " + from, {*start, X_WG}};
     }
-    return PlanSampled(*start, X_WG, opening, seed ^ SplitMix64(target.id), t0, from);
+    return PlanSampled(*start, X_WG, opening, seed ^ Mixed(target.id), t0, from);
   }
 
   PlanResult PlanSampled(const Pose& X_start, const Pose& X_goal, double opening,

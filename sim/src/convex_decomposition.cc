@@ -30,6 +30,7 @@
 #include <utility>
 
 #include "ge/core/error.h"
+#include "ge/core/hash.h"
 
 namespace ge::sim {
 namespace {
@@ -56,25 +57,6 @@ constexpr double kConvexVolumeTolerance = 1e-3;
 
 // HACD has global state (gCancelRequest): one decomposition at a time per process.
 std::mutex g_hacd_mutex;
-
-/// 64-bit FNV-1a.
-class Hasher {
- public:
-  void Add(const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash_ = (hash_ ^ bytes[i]) * 1099511628211ull;
-    }
-  }
-  template <typename T>
-  void AddValue(const T& value) {
-    Add(&value, sizeof(value));
-  }
-  std::uint64_t value() const { return hash_; }
-
- private:
-  std::uint64_t hash_{14695981039346656037ull};
-};
 
 /// One planar face of a hull: points p with normal.dot(p) <= offset are inside.
 struct HullFace {
@@ -295,7 +277,7 @@ ConvexDecomposition Compute(const TriangleMesh& mesh, const DecompositionParams&
 }
 
 std::uint64_t CacheKey(const TriangleMesh& mesh, const DecompositionParams& params) {
-  Hasher h;
+  Fnv1a h;
   h.AddValue(kAlgorithmVersion);
   h.AddValue(static_cast<std::uint64_t>(mesh.vertices.size()));
   for (const Eigen::Vector3d& v : mesh.vertices) {
@@ -335,7 +317,7 @@ std::string Serialize(std::uint64_t key, const ConvexDecomposition& d) {
       for (int k = 0; k < 3; ++k) Append(&out, v[k]);
     }
   }
-  Hasher h;
+  Fnv1a h;
   h.Add(out.data(), out.size());
   Append(&out, h.value());
   return out;
@@ -375,7 +357,7 @@ std::optional<ConvexDecomposition> ReadCache(const fs::path& file, std::uint64_t
       std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     return std::nullopt;
   }
-  Hasher h;
+  Fnv1a h;
   h.Add(bytes.data(), bytes.size() - kChecksumSize);
   std::uint64_t checksum = 0;
   std::memcpy(&checksum, bytes.data() + bytes.size() - kChecksumSize, kChecksumSize);

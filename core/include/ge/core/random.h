@@ -4,6 +4,10 @@
 
 namespace ge {
 
+/// One step of SplitMix64: advances `state` and returns a well-mixed 64-bit value. Turns
+/// seeds and ids into unrelated seeds for other generators.
+std::uint64_t SplitMix64(std::uint64_t* state);
+
 /// A small, fast generator (xoshiro256**) whose stream is fixed by (seed, stream): each
 /// sampler draw or episode gets its own stream, so results do not depend on how work is
 /// split between threads. Identical on every platform, unlike <random>'s distributions.
