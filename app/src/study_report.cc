@@ -15,11 +15,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-constexpr FailureReason kFailureReasons[] = {
-    FailureReason::kMissed,     FailureReason::kDropped,        FailureReason::kSlipped,
-    FailureReason::kLowWrench,  FailureReason::kFixedCollision, FailureReason::kBlocked,
-    FailureReason::kUnreachable};
-
 // One complete evaluation, as recomputed from the store.
 struct RunResult {
   std::string task;
@@ -30,10 +25,8 @@ struct RunResult {
 };
 
 std::int64_t StageCount(const std::vector<store::StageInfo>& stages, const std::string& name) {
-  for (const store::StageInfo& s : stages) {
-    if (s.name == name) return s.count;
-  }
-  return 0;
+  const store::StageInfo* stage = store::FindStage(stages, name);
+  return stage ? stage->count : 0;
 }
 
 RunResult ReadRun(const store::Store& db, const store::RunRecord& record) {
@@ -56,7 +49,9 @@ RunResult ReadRun(const store::Store& db, const store::RunRecord& record) {
   r.counts.emplace_back("interference", c.num_interference);
   r.counts.emplace_back("failure", c.num_failure);
   r.counts.emplace_back("unstable", c.num_unstable);
-  for (FailureReason reason : kFailureReasons) {
+  for (FailureReason reason : kAllFailureReasons) {
+    // The failure reasons proper: kNone and kUnstable are counted as outcomes above.
+    if (reason == FailureReason::kNone || reason == FailureReason::kUnstable) continue;
     const auto it = c.by_reason.find(reason);
     r.counts.emplace_back(std::string(ToString(reason)),
                           it != c.by_reason.end() ? static_cast<double>(it->second) : 0.0);

@@ -16,4 +16,12 @@ double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
+Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = qa.slerp(t, qb).toRotationMatrix();
+  X.translation() = (1 - t) * a.translation() + t * b.translation();
+  return X;
+}
+
 }  // namespace ge

@@ -84,6 +84,11 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   std::vector<std::int64_t> steps(n);
   std::vector<std::unique_ptr<sim::SimWorkspace>> workspaces(std::max(1, options.threads));
   const Eigen::Vector3d& com = task.object.mass_properties.com;
+  auto record = [&](std::int64_t i, const EpisodeRecord& rec) {
+    episodes[i] = rec;
+    writer.Add(rec);
+    if (options.progress) ++options.progress->episodes_done;
+  };
   ParallelFor(0, n, options.threads, [&](int worker, std::int64_t i) {
     if ((options.stop && *options.stop) || writer.failed()) return;
     planning::PlanResult plan{planning::PlanStatus::kStraight, "", {}, 0};
@@ -92,9 +97,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
     plan_seconds[i] = plan.seconds;
     if (episodes[i]) return;
     if (!Reachable(plan.status)) {
-      episodes[i] = EpisodeRecord{targets[i].id, Outcome::kFailure, FailureReason::kUnreachable};
-      writer.Add(*episodes[i]);
-      if (options.progress) ++options.progress->episodes_done;
+      record(i, {targets[i].id, Outcome::kFailure, FailureReason::kUnreachable});
       return;
     }
     if (!workspaces[worker]) workspaces[worker] = std::make_unique<sim::SimWorkspace>(model);
@@ -111,9 +114,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
       }
     }
     steps[i] = out.steps;
-    episodes[i] = rec;
-    writer.Add(rec);
-    if (options.progress) ++options.progress->episodes_done;
+    record(i, rec);
   });
   writer.Finish();
 
@@ -142,13 +143,9 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   }
   e.seconds["episodes"] = clock.Seconds();
   // A run interrupted just after closing its episodes has the stage already.
-  const auto closed = [&] {
-    for (const store::StageInfo& s : store->Stages(run)) {
-      if (s.name == store::kEpisodesStage) return true;
-    }
-    return false;
-  };
-  if (store && e.complete && !closed()) store->FinishEpisodes(run, e.seconds["episodes"]);
+  if (store && e.complete && !store::FindStage(store->Stages(run), store::kEpisodesStage)) {
+    store->FinishEpisodes(run, e.seconds["episodes"]);
+  }
   e.metrics = metrics::ComputeGripperMetrics(
       e.episodes, n, static_cast<std::int64_t>(e.databases.filtered_samples.size()));
   return e;

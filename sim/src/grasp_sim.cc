@@ -403,17 +403,10 @@ std::vector<Eigen::Isometry3d> ApproachPoses(const std::vector<Eigen::Isometry3d
   for (std::size_t k = 1; k < path.size(); ++k) {
     const Eigen::Isometry3d& a = path[k - 1];
     const Eigen::Isometry3d& b = path[k];
-    const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-    const double length =
-        std::max((b.translation() - a.translation()).norm(), qa.angularDistance(qb) * reach);
+    const double length = std::max((b.translation() - a.translation()).norm(),
+                                   RotationAngle(a.linear().transpose() * b.linear()) * reach);
     const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
-    for (int i = 1; i <= n; ++i) {
-      const double f = static_cast<double>(i) / n;
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.linear() = qa.slerp(f, qb).toRotationMatrix();
-      X.translation() = (1 - f) * a.translation() + f * b.translation();
-      poses.push_back(i == n ? b : X);
-    }
+    for (int i = 1; i <= n; ++i) poses.push_back(i == n ? b : Interpolate(a, b, 1.0 * i / n));
   }
   return poses;
 }
@@ -458,9 +451,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
   const double opening = TargetOpening(g, grasp.width, m_.clearance);
   w.base = w.Add(base_shape_.get(), ToBt(X_WGpre), 0, btVector3(0, 0, 0), g.friction);
   w.base->setCollisionFlags(w.base->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-  // The guides hold a jaw's orientation exactly: the base only translates, so the jaws
-  // never turn, and a zero inertia tells Bullet they cannot (the soft angular rows of the
-  // slider let contact torques twist light jaws and loosen the grip).
+  // The guides hold a jaw's orientation exactly: a zero inertia tells Bullet the jaws cannot
+  // turn by themselves (the soft angular rows of the slider let contact torques twist light
+  // jaws and loosen the grip); they turn only with the base, on a turning approach.
   const btVector3 jaw_inertia(0, 0, 0);
   for (int j = 0; j < 2; ++j) {
     const Eigen::Isometry3d X_GJ = j == 0 ? X_GJ1(g, opening) : X_GJ2(g, opening);

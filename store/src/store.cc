@@ -24,13 +24,6 @@ constexpr int kSchemaVersion = 2;
 // file can queue for seconds, and failing a study over contention is worse than waiting.
 constexpr int kBusyTimeoutMs = 60'000;
 
-constexpr std::array<Outcome, 4> kOutcomes{Outcome::kSuccess, Outcome::kInterference,
-                                           Outcome::kFailure, Outcome::kUnstable};
-constexpr std::array<FailureReason, 9> kReasons{
-    FailureReason::kNone,    FailureReason::kMissed,      FailureReason::kDropped,
-    FailureReason::kSlipped, FailureReason::kLowWrench,   FailureReason::kFixedCollision,
-    FailureReason::kBlocked, FailureReason::kUnreachable, FailureReason::kUnstable};
-
 constexpr char kNow[] = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 // The per-grasp REAL columns, in the order ToValues() produces them.
@@ -171,8 +164,8 @@ std::string SchemaSql() {
       {"$STAGES", SqlList(stages)},
       {"$EPISODES_STAGE", std::string(kEpisodesStage)},
       {"$GRASP_DATABASES", SqlList(kGraspDatabases)},
-      {"$OUTCOMES", SqlEnumList(kOutcomes)},
-      {"$REASONS", SqlEnumList(kReasons)},
+      {"$OUTCOMES", SqlEnumList(kAllOutcomes)},
+      {"$REASONS", SqlEnumList(kAllFailureReasons)},
       {"$NOW", kNow},
       {"$APPLICATION_ID", std::to_string(kApplicationId)},
       {"$SCHEMA_VERSION", std::to_string(kSchemaVersion)}};
@@ -575,8 +568,8 @@ std::vector<EpisodeRecord> Store::ReadEpisodes(std::int64_t run) const {
   while (impl_->Step(s.get(), doing)) {
     EpisodeRecord e;
     e.grasp_id = sqlite3_column_int64(s.get(), 0);
-    e.outcome = Parse(kOutcomes, ColumnText(s.get(), 1), where);
-    e.reason = Parse(kReasons, ColumnText(s.get(), 2), where);
+    e.outcome = Parse(kAllOutcomes, ColumnText(s.get(), 1), where);
+    e.reason = Parse(kAllFailureReasons, ColumnText(s.get(), 2), where);
     e.epsilon = ColumnFigure(s.get(), 3);
     e.interference = ColumnFigure(s.get(), 4);
     e.slip = ColumnFigure(s.get(), 5);

@@ -23,4 +23,7 @@ double RotationAngle(const Eigen::Matrix3d& R);
 /// Angle (rad) between two vectors, in [0, pi]; either may be non-unit.
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
+/// The pose a fraction t (0..1) of the way from a to b: translation linear, rotation slerp.
+Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t);
+
 }  // namespace ge

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <string_view>
 
@@ -43,6 +44,14 @@ enum class FailureReason {
   kUnreachable,     // no approach path
   kUnstable,        // the physics blew up (NaN, energy jump, deep penetration)
 };
+
+/// Every value, in declaration order: keep in step with the enums.
+inline constexpr std::array<Outcome, 4> kAllOutcomes{Outcome::kSuccess, Outcome::kInterference,
+                                                     Outcome::kFailure, Outcome::kUnstable};
+inline constexpr std::array<FailureReason, 9> kAllFailureReasons{
+    FailureReason::kNone,    FailureReason::kMissed,      FailureReason::kDropped,
+    FailureReason::kSlipped, FailureReason::kLowWrench,   FailureReason::kFixedCollision,
+    FailureReason::kBlocked, FailureReason::kUnreachable, FailureReason::kUnstable};
 
 std::string_view ToString(Outcome outcome);
 std::string_view ToString(FailureReason reason);

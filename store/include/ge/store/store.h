@@ -49,6 +49,14 @@ struct StageInfo {
   double seconds{0};      // wall time the caller spent computing it (s)
 };
 
+/// The stage called `name` among `stages` (as Store::Stages lists them), or null.
+inline const StageInfo* FindStage(const std::vector<StageInfo>& stages, std::string_view name) {
+  for (const StageInfo& s : stages) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
 /// The study's SQLite file (`study.sqlite`): runs and, per run, its grasp databases and
 /// episodes. Each grasp database is written in one transaction together with its `stages`
 /// row, so after a crash it is either listed with all its rows or absent. Episodes are
