@@ -13,6 +13,7 @@ add_library(ge_core
   src/yaml_input.cc
   src/object_model.cc
   src/gripper_file.cc
+  src/occupancy_map.cc
   src/task_spec.cc
   src/study_spec.cc)
 add_library(ge::core ALIAS ge_core)

@@ -5,6 +5,16 @@
 
 namespace ge {
 
+Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = xyz;
+  return X;
+}
+
 double RotationAngle(const Eigen::Matrix3d& R) {
   // atan2 of the axis-angle sine and cosine is accurate near 0 and pi, unlike acos.
   const double c = 0.5 * (R.trace() - 1.0);

@@ -11,6 +11,15 @@ namespace {
 
 using internal::MapReader;
 
+// A file named relative to the YAML file that names it; it must exist.
+std::string ExistingFile(MapReader& in, const std::string& key, const std::string& what) {
+  const std::filesystem::path dir = std::filesystem::path(in.file()).parent_path();
+  const std::string file = (dir / in.String(key, std::nullopt)).lexically_normal().string();
+  in.Require(std::filesystem::is_regular_file(file), key,
+             "name an existing " + what + " (looked for " + file + ")");
+  return file;
+}
+
 // `key` is either a path to an object file or an inline object mapping.
 ObjectModel ReadObjectRef(MapReader& in, const std::string& key) {
   const YAML::Node node = in.Child(key);
@@ -20,13 +29,7 @@ ObjectModel ReadObjectRef(MapReader& in, const std::string& key) {
     object_in.Finish();
     return object;
   }
-  const std::string name = in.String(key, std::nullopt);
-  const std::filesystem::path dir = std::filesystem::path(in.file()).parent_path();
-  const std::string file = (dir / name).lexically_normal().string();
-  if (!std::filesystem::is_regular_file(file)) {
-    in.Fail(key, "name an existing object file (looked for " + file + ")");
-  }
-  return LoadObjectFile(file);
+  return LoadObjectFile(ExistingFile(in, key, "object file"));
 }
 
 // Runs `read` on each mapping of the list under `key` (an absent key is an empty list).
@@ -44,6 +47,40 @@ void ForEachItem(MapReader& in, const std::string& key, ReadItem read) {
     read(item);
     item.Finish();
   }
+}
+
+CaptureSettings ReadCapture(MapReader& in) {
+  CaptureSettings c;
+  in.Require(in.Has("cloud") != in.Has("depth"), in.Has("cloud") ? "depth" : "cloud",
+             "be given, or else the other of cloud and depth, not both");
+  if (in.Has("cloud")) {
+    c.cloud = ExistingFile(in, "cloud", "point cloud file");
+  } else {
+    c.depth = ExistingFile(in, "depth", "depth image");
+    in.Require(in.Has("intrinsics"), "intrinsics", "name the depth camera's intrinsics file");
+    c.intrinsics = ExistingFile(in, "intrinsics", "intrinsics file");
+  }
+  if (in.Has("sensor_pose")) c.X_AS = in.Pose("sensor_pose");
+  if (std::optional<MapReader> crop = in.MaybeMap("crop")) {
+    c.crop = Eigen::AlignedBox3d(crop->LengthVector("min", std::nullopt),
+                                 crop->LengthVector("max", std::nullopt));
+    crop->Finish();
+  }
+  c.voxel_size = in.Length("voxel", c.voxel_size);
+  c.outlier_neighbours = static_cast<int>(in.Integer("outlier_neighbours", c.outlier_neighbours));
+  c.outlier_stddev = in.Number("outlier_stddev", c.outlier_stddev);
+  c.level = in.Bool("level", c.level);
+  c.plane_distance = in.Length("plane_distance", c.plane_distance);
+  c.remove_tolerance = in.Length("remove_tolerance", c.remove_tolerance);
+  c.resolution = in.Length("resolution", c.resolution);
+  c.max_range = in.Length("max_range", c.max_range);
+  try {
+    c.ValidateOrThrow();
+  } catch (const InputError& e) {
+    ThrowInputError(internal::LocationOf(in.file(), in.node()), e.what());
+  }
+  in.Finish();
+  return c;
 }
 
 Environment ReadEnvironment(MapReader& task_in) {
@@ -83,6 +120,13 @@ Environment ReadEnvironment(MapReader& task_in) {
     }
     env.meshes.push_back(std::move(mesh));
   });
+  if (in->Has("octomap")) {
+    env.octomap_file = ExistingFile(*in, "octomap", "OctoMap .bt file");
+  }
+  if (std::optional<MapReader> c = in->MaybeMap("capture")) {
+    in->Require(env.octomap_file.empty(), "capture", "be left out when octomap is given");
+    env.capture = ReadCapture(*c);
+  }
   in->Finish();
   return env;
 }
@@ -196,11 +240,7 @@ TaskSpec LoadTaskFile(const std::string& path) {
     sp.hold_time = s->Number("hold_time", sp.hold_time);
     sp.max_time = s->Number("max_time", sp.max_time);
     sp.slip_limit = s->Length("slip_limit", sp.slip_limit);
-    const YAML::Node shake = s->Child("shake");
-    if (shake.IsDefined()) {
-      s->Require(shake.IsScalar() && YAML::convert<bool>::decode(shake, sp.shake), "shake",
-                 "be true or false");
-    }
+    sp.shake = s->Bool("shake", sp.shake);
     try {
       sp.ValidateOrThrow();
     } catch (const InputError& e) {
@@ -211,11 +251,7 @@ TaskSpec LoadTaskFile(const std::string& path) {
   }
   if (std::optional<MapReader> s = in.MaybeMap("planning")) {
     PlanningParams& pp = task.planning;
-    const YAML::Node enabled = s->Child("enabled");
-    if (enabled.IsDefined()) {
-      s->Require(enabled.IsScalar() && YAML::convert<bool>::decode(enabled, pp.enabled), "enabled",
-                 "be true or false");
-    }
+    pp.enabled = s->Bool("enabled", pp.enabled);
     pp.planner = s->Choice("planner", {"rrtconnect", "rrt"}, pp.planner);
     pp.max_iterations = static_cast<int>(s->Integer("max_iterations", pp.max_iterations));
     pp.time_budget = s->Number("time_budget", pp.time_budget);

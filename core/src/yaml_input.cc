@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "ge/core/geometry.h"
+
 namespace ge::internal {
 namespace {
 
@@ -221,16 +223,20 @@ Eigen::Vector3d MapReader::LengthVector(const std::string& key,
   return *name == key ? v : Eigen::Vector3d(1e-3 * v);
 }
 
+bool MapReader::Bool(const std::string& key, bool fallback) {
+  const YAML::Node value = Child(key);
+  if (!value.IsDefined()) return fallback;
+  bool out = fallback;
+  Require(value.IsScalar() && YAML::convert<bool>::decode(value, out), key, "be true or false");
+  return out;
+}
+
 Eigen::Isometry3d MapReader::Pose(const std::string& key) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   std::optional<MapReader> pose = MaybeMap(key);
-  if (!pose) return X;
+  if (!pose) return Eigen::Isometry3d::Identity();
   const Eigen::Vector3d rpy = kDegToRad * pose->Vector("rpy_deg", Eigen::Vector3d::Zero());
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = pose->LengthVector("xyz", Eigen::Vector3d::Zero());
+  const Eigen::Isometry3d X =
+      PoseFromXyzRpy(pose->LengthVector("xyz", Eigen::Vector3d::Zero()), rpy);
   pose->Finish();
   return X;
 }

@@ -40,6 +40,7 @@ class MapReader {
   std::string String(const std::string& key, const std::optional<std::string>& fallback);
   std::string Choice(const std::string& key, const std::vector<std::string>& choices,
                      const std::string& fallback);
+  bool Bool(const std::string& key, bool fallback);
   double Number(const std::string& key, const std::optional<double>& fallback);
   std::int64_t Integer(const std::string& key, const std::optional<std::int64_t>& fallback);
   /// A length given as `key` (metres) or `key_mm` (millimetres); returns metres.

@@ -127,4 +127,69 @@ TEST_F(TaskSpecTest, BadObjectFileErrorsComeFromThatFile) {
 }
 
 }  // namespace
+TEST_F(TaskSpecTest, ReadsACaptureBlockWithFilesRelativeToTheTask) {
+  dir_.Write("scans/table.pcd", "not read here");
+  const TaskSpec task = LoadTaskFile(Task(R"(object: parts/cap.yaml
+environment:
+  capture:
+    cloud: scans/table.pcd
+    sensor_pose: {xyz: [0, 0, 1], rpy_deg: [180, 0, 0]}
+    crop: {min: [-1, -1, 0], max_mm: [1000, 1000, 2000]}
+    voxel_mm: 4
+    outlier_neighbours: 10
+    level: false
+    resolution_mm: 8
+)"));
+  ASSERT_TRUE(task.environment.capture.has_value());
+  const CaptureSettings& c = *task.environment.capture;
+  EXPECT_EQ(c.cloud, dir_.Path("scans/table.pcd"));
+  EXPECT_TRUE(c.depth.empty());
+  ASSERT_TRUE(c.X_AS.has_value());
+  EXPECT_NEAR(c.X_AS->translation().z(), 1.0, 1e-15);
+  EXPECT_TRUE(c.X_AS->linear().col(2).isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  ASSERT_TRUE(c.crop.has_value());
+  EXPECT_NEAR(c.crop->max().z(), 2.0, 1e-15);
+  EXPECT_NEAR(c.voxel_size, 0.004, 1e-15);
+  EXPECT_EQ(c.outlier_neighbours, 10);
+  EXPECT_FALSE(c.level);
+  EXPECT_NEAR(c.resolution, 0.008, 1e-15);
+  EXPECT_TRUE(task.environment.octomap_file.empty());
+}
+
+TEST_F(TaskSpecTest, BadCaptureBlocksNameTheFieldAndValue) {
+  dir_.Write("scan.pcd", "x");
+  dir_.Write("depth.png", "x");
+  dir_.Write("scene.bt", "x");
+  const std::pair<std::string, std::string> cases[] = {
+      {"  capture: {cloud: scan.pcd, resolution: 0}\n", "capture.resolution (0.000000) must be"},
+      {"  capture: {cloud: scan.pcd, resolution_mm: -5}\n", "capture.resolution (-0.005000)"},
+      {"  capture: {cloud: nope.pcd}\n", "capture.cloud (nope.pcd) must name an existing point"},
+      {"  capture: {depth: depth.png}\n", "capture.intrinsics"},
+      {"  capture: {cloud: scan.pcd, depth: depth.png}\n", "not both"},
+      {"  capture: {cloud: scan.pcd, level: maybe}\n", "capture.level (maybe) must be true"},
+      {"  capture: {cloud: scan.pcd, crop: {min: [0, 0, 0], max: [1, -1, 1]}}\n", "capture.crop"},
+      {"  octomap: scene.bt\n  capture: {cloud: scan.pcd}\n", "be left out when octomap"},
+      {"  octomap: missing.bt\n", "octomap (missing.bt) must name an existing OctoMap"},
+  };
+  for (const auto& [body, message] : cases) {
+    const std::string path = Task("object: parts/cap.yaml\nenvironment:\n" + body);
+    EXPECT_THAT([&] { LoadTaskFile(path); }, ThrowsMessage<InputError>(HasSubstr(message))) << body;
+    EXPECT_THAT([&] { LoadTaskFile(path); }, ThrowsMessage<InputError>(HasSubstr("task.yaml:")))
+        << body;
+  }
+}
+
+TEST_F(TaskSpecTest, IntrinsicsFileNeedsEveryKey) {
+  const std::string good = dir_.Write("k.yaml", "fx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\n");
+  const CameraIntrinsics k = LoadIntrinsicsFile(good);
+  EXPECT_DOUBLE_EQ(k.fx, 525);
+  EXPECT_DOUBLE_EQ(k.cy, 239.5);
+  const std::string missing = dir_.Write("k2.yaml", "fx: 525\nfy: 525\ncx: 319.5\n");
+  EXPECT_THAT([&] { LoadIntrinsicsFile(missing); },
+              ThrowsMessage<InputError>(HasSubstr("k2.yaml:1:1: cy")));
+  const std::string negative = dir_.Write("k3.yaml", "fx: -1\nfy: 525\ncx: 0\ncy: 0\n");
+  EXPECT_THAT([&] { LoadIntrinsicsFile(negative); },
+              ThrowsMessage<InputError>(HasSubstr("k3.yaml:1:5: fx (-1) must be a positive")));
+}
+
 }  // namespace ge

@@ -17,6 +17,10 @@ struct Plane {
   double offset{0};
 };
 
+/// The pose at `xyz` (m) turned by roll, pitch, yaw (rad) about fixed x, y, z: the YAML
+/// files' {xyz, rpy_deg}.
+Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
+
 /// Rotation angle (rad) of R, in [0, pi].
 double RotationAngle(const Eigen::Matrix3d& R);
 

@@ -1,12 +1,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ge/core/error.h"
 #include "ge/core/geometry.h"
 #include "ge/core/object_model.h"
+#include "ge/core/occupancy_map.h"
 
 namespace ge {
 
@@ -41,6 +43,9 @@ struct Environment {
   std::vector<Plane> planes;
   std::vector<Box> boxes;
   std::vector<StaticMesh> meshes;
+  std::string octomap_file;                // `octomap: scene.bt`, a map captured before
+  std::optional<CaptureSettings> capture;  // `capture: {...}`, a scan captured on the fly
+  OccupancyMap map;  // from either, filled by scene::ResolveMap before any model is built
 };
 
 /// A movable object beside the target: it may be pushed (interference) but not collided
