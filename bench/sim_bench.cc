@@ -1,16 +1,20 @@
 // Episodes per second per core: (a) the bare-engine floor, a close-and-lift written
 // directly against Bullet with nothing else, and (b) the pipeline's sim stage running the
 // same episode on the same part (a 40 x 40 x 60 mm, 1 kg box on a table, flat jaws, top
-// approach), with every check and verdict. Prints the ratio b / a.
+// approach), with every check and verdict. Prints the ratio b / a. Then (c) the same
+// episode with the table as an occupancy map, flat and noisy, and its cost relative to (b).
 //   build/bench/ge_bench_sim
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "ge/core/random.h"
 #include "ge/sim/grasp_sim.h"
 
 namespace {
@@ -107,6 +111,29 @@ ge::TaskSpec BoxTask() {
   return task;
 }
 
+// A scanned table: 0.6 x 0.6 m of 5 mm voxels, two thick, top at z = 0. With `noisy`, each
+// column's top and bottom move by up to a voxel (fixed seed), except that under the part
+// the top is never raised, so that the part starts at rest on it.
+ge::TaskSpec MapTableTask(bool noisy) {
+  ge::TaskSpec task = BoxTask();
+  task.environment.planes.clear();
+  ge::OccupancyMap& map = task.environment.map;
+  map.resolution = 0.005;
+  ge::Rng rng(1, 0);
+  for (int i = -60; i < 60; ++i) {
+    for (int j = -60; j < 60; ++j) {
+      const bool under_part = i >= -5 && i < 5 && j >= -5 && j < 5;
+      const int bottom = noisy ? -3 + static_cast<int>(rng.Next() % 3) : -2;
+      const int top =
+          noisy ? std::min(static_cast<int>(rng.Next() % 3) - 1, under_part ? 0 : 1) : 0;
+      for (int k = bottom; k < top; ++k) {
+        map.cells.push_back({0.005 * (Eigen::Vector3d(i, j, k).array() + 0.5).matrix(), 0.005});
+      }
+    }
+  }
+  return task;
+}
+
 ge::GripperDesign Flat() {
   ge::GripperDesign g;
   g.jaw.length = 0.1;
@@ -137,22 +164,44 @@ int main() {
   constexpr int kEpisodes = 60;
   int floor_steps = 0;
   const double floor = EpisodesPerSecond([&] { floor_steps = BareEpisode(); }, kEpisodes);
-  const ge::TaskSpec task = BoxTask();
-  const ge::sim::SimModel model(task, Flat(), ge::SimParams{}, 0.01, "");
-  ge::sim::SimWorkspace ws(model);
-  int steps = 0;
-  ge::Outcome outcome = ge::Outcome::kFailure;
-  const double pipeline = EpisodesPerSecond(
-      [&] {
-        const ge::sim::EpisodeOutcome out = ws.Run(TopGrasp());
-        steps = out.steps;
-        outcome = out.record.outcome;
-      },
-      kEpisodes);
+  struct Stage {
+    double rate{0};
+    int steps{0};
+    ge::Outcome outcome{ge::Outcome::kFailure};
+    std::string map;
+    double setup_ms{0};  // model and workspace
+  };
+  auto run = [&](const ge::TaskSpec& task) {
+    Stage stage;
+    const auto start = std::chrono::steady_clock::now();
+    const ge::sim::SimModel model(task, Flat(), ge::SimParams{}, 0.01, "");
+    ge::sim::SimWorkspace ws(model);
+    stage.setup_ms =
+        1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stage.map = model.MapGeometryReport();
+    stage.rate = EpisodesPerSecond(
+        [&] {
+          const ge::sim::EpisodeOutcome out = ws.Run(TopGrasp());
+          stage.steps = out.steps;
+          stage.outcome = out.record.outcome;
+        },
+        kEpisodes);
+    return stage;
+  };
+  const Stage plane = run(BoxTask());
   std::printf("(a) bare Bullet floor:    %7.1f episodes/s per core (%d steps each, %s)\n", floor,
               floor_steps, held_ ? "held" : "dropped");
-  std::printf("(b) pipeline sim stage:   %7.1f episodes/s per core (%d steps each, %s)\n", pipeline,
-              steps, std::string(ge::ToString(outcome)).c_str());
-  std::printf("ratio b/a: %.2f\n", pipeline / floor);
+  std::printf("(b) pipeline sim stage:   %7.1f episodes/s per core (%d steps each, %s)\n",
+              plane.rate, plane.steps, std::string(ge::ToString(plane.outcome)).c_str());
+  std::printf("ratio b/a: %.2f\n", plane.rate / floor);
+  // (c) The table of (b) as a map: cost relative to the plane, and the one-off setup.
+  for (const bool noisy : {false, true}) {
+    const Stage map = run(MapTableTask(noisy));
+    std::printf("(c) map table, %-6s    %7.1f episodes/s per core (%d steps each, %s)\n",
+                noisy ? "noisy:" : "flat:", map.rate, map.steps,
+                std::string(ge::ToString(map.outcome)).c_str());
+    std::printf("    %s, setup %.1f ms (plane %.1f ms); cost vs plane b/c: %.2f\n", map.map.c_str(),
+                map.setup_ms, plane.setup_ms, plane.rate / map.rate);
+  }
   return 0;
 }

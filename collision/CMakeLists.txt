@@ -6,5 +6,5 @@ target_link_libraries(ge_collision PUBLIC ge::core PRIVATE fcl octomap)
 ge_add_test(ge_collision_test test/collision_world_test.cc test/ray_caster_test.cc
   test/gripper_geometry_test.cc)
 if(GE_BUILD_TESTS)
-  target_link_libraries(ge_collision_test PRIVATE ge::collision)
+  target_link_libraries(ge_collision_test PRIVATE ge::collision Threads::Threads)
 endif()

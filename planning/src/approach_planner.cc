@@ -266,6 +266,9 @@ class ApproachPlanner::Impl {
     for (const Box& box : task.environment.boxes) {
       world_.Add(collision::Shape::FromBox(box.size), box.X_WB);
     }
+    if (!task.environment.map.empty()) {
+      world_.Add(collision::Shape::FromOccupancy(task.environment.map), Pose::Identity());
+    }
     auto add_mesh = [&](const TriangleMesh& mesh, const Pose& X_WM) {
       world_.Add(collision::Shape::FromMesh(mesh), X_WM);
       casters_.emplace_back(mesh);

@@ -12,6 +12,7 @@
 #include "ge/core/geometry.h"
 #include "ge/core/jaw_mesh.h"
 #include "ge/sim/convex_decomposition.h"
+#include "voxel_boxes.h"
 
 namespace ge::sim {
 namespace {
@@ -166,11 +167,13 @@ struct SimModel::Data {
   Eigen::Isometry3d X_WO;
   std::vector<BodySpec> neighbours;
   std::vector<Eigen::Isometry3d> X_WN;
+  std::vector<Eigen::AlignedBox3d> map_boxes;  // the occupancy map's voxels, merged, W frame
   // The jaw body: a box, or convex hulls, in its frame C at the jaw's com.
   Eigen::Vector3d jaw_box_size{Eigen::Vector3d::Zero()};
   std::vector<std::vector<Eigen::Vector3d>> jaw_hulls_C;
   Eigen::Isometry3d X_JC{Eigen::Isometry3d::Identity()};
   std::string object_report;
+  std::string map_report;
 };
 
 SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const SimParams& params,
@@ -198,6 +201,11 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const Sim
         MakeBodySpec(n.object, DecomposeConvex(n.object.mesh, decomposition, cache_dir)));
     d.X_WN.push_back(n.X_WN);
   }
+  d.map_boxes = internal::MergeVoxels(task.environment.map);
+  if (!d.map_boxes.empty()) {
+    d.map_report = std::to_string(task.environment.map.VoxelCount()) + " voxels as " +
+                   std::to_string(d.map_boxes.size()) + " boxes";
+  }
   const TriangleMesh jaw = JawMesh(gripper);
   const Eigen::AlignedBox3d bounds = jaw.Bounds();
   if (gripper.HasBoxJaws()) {
@@ -219,6 +227,7 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const Sim
 
 SimModel::~SimModel() = default;
 std::string SimModel::ObjectGeometryReport() const { return data_->object_report; }
+std::string SimModel::MapGeometryReport() const { return data_->map_report; }
 
 // ---------------------------------------------------------------------------------------
 
@@ -304,6 +313,22 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
     static_poses_.push_back(ToBt(mesh.X_WM));
     owned_.push_back(std::move(shape));
     triangle_meshes_.push_back(std::move(triangles));
+  }
+  if (!m_.map_boxes.empty()) {
+    // One static body of boxes: its compound's tree pairs a body with the boxes near it
+    // only. A fixed threshold: Bullet's own scales with a shape's extent and a pair takes the
+    // smaller of its two, so a small map would shrink every contact's threshold.
+    auto map = std::make_unique<FixedThresholdCompound>(static_cast<int>(m_.map_boxes.size()));
+    for (const Eigen::AlignedBox3d& box : m_.map_boxes) {
+      auto shape = std::make_unique<btBoxShape>(ToBt(0.5 * box.sizes()));
+      shape->setMargin(margin);
+      map->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(box.center())), shape.get());
+      owned_.push_back(std::move(shape));
+    }
+    map->setMargin(margin);
+    static_shapes_.push_back(map.get());
+    static_poses_.push_back(btTransform::getIdentity());
+    owned_.push_back(std::move(map));
   }
 }
 

@@ -1,8 +1,10 @@
 #include "ge/sim/grasp_sim.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "ge/core/geometry.h"
+#include "ge/core/random.h"
 #include "ge/metrics/wrench_quality.h"
 #include "gtest/gtest.h"
 
@@ -18,6 +20,28 @@ TaskSpec TableTask(double part_friction) {
   box.Transform(up);  // base on z = 0 of the part frame
   task.object = MakeObjectModel("box", box, 1.0, part_friction);
   task.environment.planes.push_back({Eigen::Vector3d::UnitZ(), 0.0});
+  return task;
+}
+
+// The same task on a scanned table: a 0.3 x 0.3 m slab of 5 mm voxels, 10 mm thick, its top
+// at z = 0, each column's top and bottom moved by up to a voxel; under the part the top is
+// never raised, so that the part starts at rest on it.
+TaskSpec MapTableTask() {
+  TaskSpec task = TableTask(0.5);
+  task.environment.planes.clear();
+  OccupancyMap& map = task.environment.map;
+  map.resolution = 0.005;
+  Rng rng(3, 0);
+  for (int i = -30; i < 30; ++i) {
+    for (int j = -30; j < 30; ++j) {
+      const bool under_part = i >= -5 && i < 5 && j >= -5 && j < 5;
+      const int bottom = -3 + static_cast<int>(rng.Next() % 3);
+      const int top = std::min(static_cast<int>(rng.Next() % 3) - 1, under_part ? 0 : 1);
+      for (int k = bottom; k < top; ++k) {
+        map.cells.push_back({0.005 * (Eigen::Vector3d(i, j, k).array() + 0.5).matrix(), 0.005});
+      }
+    }
+  }
   return task;
 }
 
@@ -97,6 +121,26 @@ TEST(GraspSimTest, FollowsAGivenApproachPathAndStillLiftsTheBox) {
   const EpisodeOutcome given = ws.Run(TopGrasp(), {X_WGpre, X_WG});
   EXPECT_EQ(given.steps, straight.steps);
   EXPECT_EQ(given.X_WO_end.matrix(), straight.X_WO_end.matrix());
+}
+
+TEST(GraspSimTest, AnOccupancyMapTableHoldsThePartLikeAPlane) {
+  const EpisodeOutcome plane = Simulate(TableTask(0.5), Flat(0.5, 50));
+  const EpisodeOutcome map = Simulate(MapTableTask(), Flat(0.5, 50));
+  EXPECT_EQ(map.record.outcome, Outcome::kSuccess) << map.note;
+  EXPECT_NEAR(map.X_WO_end.translation().z(), SimParams{}.lift_height, 0.01);
+  EXPECT_NEAR(map.record.slip, plane.record.slip, 0.002);
+  EXPECT_NEAR(map.steps, plane.steps, 0.05 * plane.steps);  // rest comes a few steps apart
+}
+
+TEST(GraspSimTest, JawsDrivenIntoAMapTableHitAFixedObstacle) {
+  GraspRecord low = TopGrasp();
+  low.X_OG.translation().z() = 0.01;  // the fingertips 10 mm below the table top
+  for (const TaskSpec& task : {TableTask(0.5), MapTableTask()}) {
+    const SimModel model(task, Flat(0.5, 50), SimParams{}, 0.01, "");
+    SimWorkspace ws(model);
+    const EpisodeOutcome out = ws.Run(low);
+    EXPECT_EQ(out.record.reason, FailureReason::kFixedCollision) << out.note;
+  }
 }
 
 TEST(GraspSimTest, FrictionlessJawsDropThePart) {

@@ -5,6 +5,7 @@
 
 #include "ge/core/geometry.h"
 #include "ge/core/mesh.h"
+#include "ge/core/occupancy_map.h"
 
 namespace ge::collision {
 
@@ -14,6 +15,9 @@ class Shape {
   static Shape FromMesh(const TriangleMesh& mesh);
   static Shape FromBox(const Eigen::Vector3d& size);  // centred at the origin
   static Shape FromPlane(const Plane& plane);         // the solid half-space
+  /// The occupied cells as solid boxes, in the map's (world) frame: place it at identity.
+  /// Unknown space counts as free. The map must not be empty.
+  static Shape FromOccupancy(const OccupancyMap& map);
 
   struct Impl;  // src/: owns the fcl geometry
   const Impl& impl() const { return *impl_; }

@@ -31,6 +31,8 @@ class SimModel {
 
   /// How the part's collision geometry was built, for the report.
   std::string ObjectGeometryReport() const;
+  /// How the occupancy map became static boxes ("" without a map), for the report.
+  std::string MapGeometryReport() const;
 
   struct Data;  // src/
   const Data& data() const { return *data_; }
