@@ -100,6 +100,30 @@ TEST(ApproachPlannerTest, OverhangIsPlannedInsideTheCone) {
   EXPECT_TRUE(planner.PoseIsValid(g, r.path.front()));
 }
 
+TEST(ApproachPlannerTest, OverhangAsAScannedMapIsPlannedAroundToo) {
+  // The same plate as voxels of a scanned map (5 mm, 28 x 40 x 2).
+  TaskSpec task = OpenTable();
+  task.environment.map.resolution = 0.005;
+  for (int i = 0; i < 28; ++i) {
+    for (int j = 0; j < 40; ++j) {
+      for (int k = 0; k < 2; ++k) {
+        const Eigen::Vector3d centre =
+            Eigen::Vector3d(-0.04, -0.1, 0.22) + 0.005 * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+        task.environment.map.cells.push_back({centre, 0.005});
+      }
+    }
+  }
+  const ApproachPlanner planner(task, ReferenceGrippers()[0], Generous());
+  const GraspRecord g = TopGrasp(0.08, M_PI / 2);
+  ASSERT_FALSE(planner.PathIsValid(g, {NominalStart(task, g), GoalOf(task, g)}, 0.002));
+  const PlanResult r = planner.Plan(g, 3);
+  ASSERT_EQ(r.status, PlanStatus::kPlanned) << r.message;
+  EXPECT_TRUE(planner.PathIsValid(g, r.path, 0.0005));
+  // A grasp with the base inside the plate is an invalid goal.
+  const PlanResult in_plate = planner.Plan(TopGrasp(0.22 - 0.08 + 0.02, M_PI / 2), 3);
+  EXPECT_EQ(in_plate.status, PlanStatus::kInvalidGoal) << in_plate.message;
+}
+
 TEST(ApproachPlannerTest, EnclosedPartHasNoPath) {
   TaskSpec task = OpenTable();
   // A closed box of six 10 mm walls, 400 mm wide and 250 mm high inside, around the part.
