@@ -26,7 +26,7 @@ target_include_directories(ge_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS}
                                                      ${BULLET_INCLUDE_DIRS}/HACD)
 target_link_libraries(ge_bullet INTERFACE ${GE_HACD_LIBRARY} ${BULLET_LIBRARIES})
 
-# The study's plots (app) and, later, depth images (scene_capture).
+# The study's plots (app) and depth images (scene_capture).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # OMPL's config gives variables only: wrap them in one imported target (planning links it
@@ -35,3 +35,8 @@ find_package(ompl 1.5 REQUIRED)
 add_library(ge_ompl INTERFACE IMPORTED)
 target_include_directories(ge_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(ge_ompl INTERFACE ${OMPL_LIBRARIES})
+
+# Scanned cells (scene_capture, PRIVATE). PCL's config needs MPI's C target (through VTK)
+# and the C language: ask for MPI first, and for PCL's components we use only.
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation)

@@ -11,6 +11,7 @@ declare -A allowed=(
   [store]="ge/core/|ge/store/"
   [sim]="ge/core/|ge/sim/"
   [planning]="ge/core/|ge/collision/|ge/planning/"
+  [scene_capture]="ge/core/|ge/collision/|ge/scene_capture/"
   [pipeline]="ge/core/|ge/collision/|ge/grasp/|ge/metrics/|ge/planning/|ge/sim/|ge/store/|ge/pipeline/"
 )
 status=0
@@ -20,7 +21,7 @@ for module in "${!allowed[@]}"; do
     file=${line%%:*}
     include=$(sed -E 's/.*#include [<"]([^>"]+)[>"].*/\1/' <<<"$line")
     case "$include" in
-      fcl/*|bullet/*|bt*.h|Bullet*|hacd*|ompl/*|pcl/*|opencv2/*|sqlite3.h|libqhull*|yaml-cpp/*|assimp/*|nanoflann.hpp)
+      fcl/*|bullet/*|bt*.h|Bullet*|hacd*|ompl/*|pcl/*|opencv2/*|octomap/*|sqlite3.h|libqhull*|yaml-cpp/*|assimp/*|nanoflann.hpp)
         echo "$file: engine header $include in a public header"; status=1 ;;
       ge/*)
         grep -qE "^(${allowed[$module]})" <<<"$include" ||

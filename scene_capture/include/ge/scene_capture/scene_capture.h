@@ -1,0 +1,99 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ge/core/mesh.h"
+#include "ge/core/occupancy_map.h"
+#include "ge/core/task_spec.h"
+
+namespace ge::scene {
+
+/// Raw points of one scan in the sensor frame S, and the sensor's pose in the scan frame A.
+struct Scan {
+  std::string source;                   // the file it was read from
+  std::vector<Eigen::Vector3d> points;  // may hold NaN or inf: Capture drops them
+  Eigen::Isometry3d X_AS{Eigen::Isometry3d::Identity()};
+};
+
+/// A PCD (ascii, binary or binary_compressed) or PLY cloud; X_AS from a PCD's VIEWPOINT.
+/// Throws InputError naming the file and the reason (unreadable, truncated, no x y z).
+Scan ReadCloud(const std::string& path);
+
+/// A depth image, back-projected through `k`: a 16-bit PNG in millimetres, or a 32-bit float
+/// EXR or TIFF in metres; 0, NaN and inf pixels carry no point. Throws InputError on any
+/// other pixel type, naming the file and the type found.
+Scan ReadDepthImage(const std::string& path, const CameraIntrinsics& k);
+
+/// Reads the scan `settings` name (a cloud, or a depth image with its intrinsics file) and
+/// applies settings.X_AS when given.
+Scan ReadScan(const CaptureSettings& settings);
+
+/// A part whose own points are removed from the scan: its closed mesh at its task pose.
+struct PlacedMesh {
+  const TriangleMesh* mesh{nullptr};
+  Eigen::Isometry3d X_WM{Eigen::Isometry3d::Identity()};
+};
+
+/// What each stage of Capture kept.
+struct CaptureReport {
+  std::int64_t points_in{0};
+  std::int64_t finite{0};       // after dropping NaN and inf
+  std::int64_t cropped{0};      // after the crop box
+  std::int64_t downsampled{0};  // after the voxel grid
+  std::int64_t inliers{0};      // after statistical outlier removal
+  bool plane_found{false};
+  Eigen::Vector3d plane_normal_A{Eigen::Vector3d::UnitZ()};  // the fitted plane, scan frame,
+  double plane_offset_A{0};                                  // n.p = offset, n towards sensor
+  std::int64_t plane_inliers{0};
+  Eigen::Isometry3d X_WA{Eigen::Isometry3d::Identity()};  // the levelling transform
+  std::int64_t removed_parts{0};                          // points on the object or neighbours
+  std::int64_t inserted{0};                               // points ray-inserted into the map
+  Eigen::Vector3d sensor_origin_W{Eigen::Vector3d::Zero()};
+  std::int64_t occupied_voxels{0};  // at the finest resolution
+  std::int64_t free_voxels{0};
+};
+
+/// An OctoMap occupancy tree (kept in src/), with occupied and carved free space.
+class SceneMap {
+ public:
+  ~SceneMap();
+  SceneMap(SceneMap&&) noexcept;
+  SceneMap& operator=(SceneMap&&) noexcept;
+
+  /// Reads a .bt file. Throws InputError naming the file and the reason.
+  static SceneMap Load(const std::string& path);
+  /// Writes a .bt file through a temporary file, so that a failed write leaves none.
+  void Save(const std::string& path) const;
+
+  double resolution() const;
+  /// The occupied leaves, labelled with `source`.
+  OccupancyMap Occupied(const std::string& source) const;
+
+  class Impl;
+
+ private:
+  explicit SceneMap(std::unique_ptr<Impl> impl);
+  friend SceneMap Capture(const Scan&, const CaptureSettings&, const std::vector<PlacedMesh>&,
+                          CaptureReport*);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Cleans the scan (finite points, crop, voxel grid, outlier removal), levels it on its
+/// dominant plane when settings.level, removes the points within settings.remove_tolerance of
+/// (or inside) `parts`, and builds the map by ray insertion from the sensor origin.
+/// Throws InputError naming the scan and the stage when no points are left.
+SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
+                 const std::vector<PlacedMesh>& parts, CaptureReport* report);
+
+/// The object and the neighbours of `task`, at their poses.
+std::vector<PlacedMesh> TaskParts(const TaskSpec& task);
+
+/// Fills task->environment.map from its `octomap` file, or from its `capture` settings:
+/// captured once and cached in `cache_dir` ("" for no cache) under a digest of the scan's
+/// bytes, the settings and the parts. Does nothing for a task without either.
+void ResolveMap(TaskSpec* task, const std::string& cache_dir);
+
+}  // namespace ge::scene

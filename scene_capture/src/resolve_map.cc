@@ -1,0 +1,139 @@
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include "ge/core/error.h"
+#include "ge/core/hash.h"
+#include "ge/scene_capture/scene_capture.h"
+
+namespace ge::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Bump when Capture's output changes for the same input, so that old cached maps go stale.
+constexpr char kCacheVersion[] = "ge.scene_capture.map.v1";
+
+void AddString(const std::string& s, Fnv1a* hash) {
+  hash->AddValue(static_cast<std::uint64_t>(s.size()));
+  hash->Add(s.data(), s.size());
+}
+
+void AddPose(const Eigen::Isometry3d& X, Fnv1a* hash) {
+  hash->Add(X.matrix().data(), sizeof(double) * 16);
+}
+
+void AddFile(const std::string& path, Fnv1a* hash) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": no such file, or it cannot be read");
+  char buffer[1 << 16];
+  std::uint64_t size = 0;
+  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
+    hash->Add(buffer, static_cast<std::size_t>(in.gcount()));
+    size += static_cast<std::uint64_t>(in.gcount());
+  }
+  hash->AddValue(size);
+}
+
+// The scan's bytes, every setting and every part: what the captured map depends on.
+std::uint64_t CaptureDigest(const CaptureSettings& s, const std::vector<PlacedMesh>& parts) {
+  Fnv1a hash;
+  AddString(kCacheVersion, &hash);
+  if (!s.cloud.empty()) {
+    AddFile(s.cloud, &hash);
+  } else {
+    AddFile(s.depth, &hash);
+    AddFile(s.intrinsics, &hash);
+  }
+  AddString(s.cloud, &hash);
+  AddString(s.depth, &hash);
+  AddString(s.intrinsics, &hash);
+  hash.AddValue(s.X_AS.has_value());
+  if (s.X_AS) AddPose(*s.X_AS, &hash);
+  hash.AddValue(s.crop.has_value());
+  if (s.crop) {
+    hash.Add(s.crop->min().data(), sizeof(double) * 3);
+    hash.Add(s.crop->max().data(), sizeof(double) * 3);
+  }
+  hash.AddValue(s.voxel_size);
+  hash.AddValue(s.outlier_neighbours);
+  hash.AddValue(s.outlier_stddev);
+  hash.AddValue(s.level);
+  hash.AddValue(s.plane_distance);
+  hash.AddValue(s.remove_tolerance);
+  hash.AddValue(s.resolution);
+  hash.AddValue(s.max_range);
+  hash.AddValue(static_cast<std::uint64_t>(parts.size()));
+  for (const PlacedMesh& part : parts) {
+    const TriangleMesh& mesh = *part.mesh;
+    hash.AddValue(static_cast<std::uint64_t>(mesh.vertices.size()));
+    for (const Eigen::Vector3d& v : mesh.vertices) hash.Add(v.data(), sizeof(double) * 3);
+    hash.AddValue(static_cast<std::uint64_t>(mesh.triangles.size()));
+    for (const Eigen::Vector3i& t : mesh.triangles) hash.Add(t.data(), sizeof(int) * 3);
+    AddPose(part.X_WM, &hash);
+  }
+  return hash.value();
+}
+
+std::string Hex(std::uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016" PRIx64, value);
+  return text;
+}
+
+}  // namespace
+
+std::vector<PlacedMesh> TaskParts(const TaskSpec& task) {
+  std::vector<PlacedMesh> parts;
+  parts.push_back({&task.object.mesh, task.X_WO});
+  for (const Neighbour& n : task.neighbours) parts.push_back({&n.object.mesh, n.X_WN});
+  return parts;
+}
+
+void ResolveMap(TaskSpec* task, const std::string& cache_dir) {
+  Environment& env = task->environment;
+  if (!env.octomap_file.empty()) {
+    env.map = SceneMap::Load(env.octomap_file).Occupied(env.octomap_file);
+    return;
+  }
+  if (!env.capture) return;
+  const CaptureSettings& settings = *env.capture;
+  settings.ValidateOrThrow();
+  const std::vector<PlacedMesh> parts = TaskParts(*task);
+  const std::string source = settings.cloud.empty() ? settings.depth : settings.cloud;
+  if (source.empty()) throw InputError("capture: names neither a cloud nor a depth image");
+
+  // A cached map that cannot be read is captured again, and a cache that cannot be written
+  // only costs the next run a capture: neither fails this one.
+  std::optional<SceneMap> map;
+  std::string cached;
+  if (!cache_dir.empty()) {
+    cached =
+        (fs::path(cache_dir) / "maps" / (Hex(CaptureDigest(settings, parts)) + ".bt")).string();
+    std::error_code ec;
+    if (fs::exists(cached, ec)) {
+      try {
+        map = SceneMap::Load(cached);
+      } catch (const InputError&) {
+        map.reset();
+      }
+    }
+  }
+  if (!map) {
+    map = Capture(ReadScan(settings), settings, parts, nullptr);
+    if (!cached.empty()) {
+      std::error_code ec;
+      fs::create_directories(fs::path(cached).parent_path(), ec);
+      try {
+        map->Save(cached);
+      } catch (const InputError&) {
+      }
+    }
+  }
+  env.map = map->Occupied(source);
+}
+
+}  // namespace ge::scene
