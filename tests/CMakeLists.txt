@@ -1,5 +1,7 @@
-ge_add_test(ge_e2e_test sample_e2e_test.cc evaluate_e2e_test.cc study_e2e_test.cc)
-target_link_libraries(ge_e2e_test PRIVATE ge::pipeline ge::store ge::collision nlohmann_json::nlohmann_json)
+ge_add_test(ge_e2e_test sample_e2e_test.cc evaluate_e2e_test.cc study_e2e_test.cc
+  capture_e2e_test.cc scan_task_test.cc)
+target_link_libraries(ge_e2e_test PRIVATE ge::pipeline ge::store ge::collision ge::planning
+  ge::scene_capture nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
 target_include_directories(ge_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)
 target_compile_definitions(ge_e2e_test PRIVATE GE_BINARY="$<TARGET_FILE:gripper-eval>")
 add_dependencies(ge_e2e_test gripper-eval)

@@ -9,6 +9,8 @@ namespace ge::app {
 void AddSampleCommand(CLI::App* app);
 /// Adds `gripper-eval evaluate`.
 void AddEvaluateCommand(CLI::App* app);
+/// Adds `gripper-eval capture`.
+void AddCaptureCommand(CLI::App* app);
 /// Adds `gripper-eval study`, `merge` and `report`.
 void AddStudyCommands(CLI::App* app);
 

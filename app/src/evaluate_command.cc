@@ -44,10 +44,12 @@ nlohmann::ordered_json ReportJson(const TaskSpec& task, const Scored& s,
   const double episodes = static_cast<double>(s.evaluation.episodes.size());
   nlohmann::ordered_json object = ObjectJson(task.object);
   object["collision_geometry"] = s.evaluation.object_geometry;
+  nlohmann::ordered_json scene = settings;  // with how the map was simulated
+  if (!s.evaluation.map_geometry.empty()) scene["map"]["simulated_as"] = s.evaluation.map_geometry;
   return {{"task", task.name},
           {"gripper", s.gripper},
           {"object", object},
-          {"settings", settings},
+          {"settings", scene},
           {"thresholds",
            {{"w_min", task.thresholds.w_min},
             {"i_max", task.thresholds.i_max},
@@ -99,6 +101,11 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
   std::printf("%s, seed %llu, %lld samples per gripper\n", task.name.c_str(),
               static_cast<unsigned long long>(seed),
               static_cast<long long>(task.sampling.num_samples));
+  if (const OccupancyMap& map = task.environment.map; !map.empty()) {
+    std::printf("scanned map %s: %g mm cells, %lld occupied voxels (simulated: %s)\n",
+                map.source.c_str(), 1e3 * map.resolution, static_cast<long long>(map.VoxelCount()),
+                scored.front().evaluation.map_geometry.c_str());
+  }
   std::printf("%-20s %6s %6s %8s %8s %8s %8s %8s %8s %8s\n", "gripper", "S", "C", "W", "W20",
               "targets", "success", "interf.", "failure", "unstable");
   for (const Scored& s : scored) {

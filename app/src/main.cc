@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   ge::app::AddSampleCommand(&app);
   ge::app::AddEvaluateCommand(&app);
   ge::app::AddStudyCommands(&app);
+  ge::app::AddCaptureCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -2,6 +2,8 @@
 
 #include "ge/core/gripper_file.h"
 #include "ge/core/parallel.h"
+#include "ge/scene_capture/scene_capture.h"
+#include "ge/sim/convex_decomposition.h"
 
 namespace ge::app {
 
@@ -30,7 +32,16 @@ int RunOptions::Threads() const { return threads > 0 ? threads : HardwareThreads
 TaskSpec RunOptions::LoadTask() const {
   TaskSpec t = LoadTaskFile(task);
   if (samples > 0) t.sampling.num_samples = samples;
+  scene::ResolveMap(&t, sim::DefaultCacheDir());
   return t;
+}
+
+nlohmann::ordered_json MapJson(const OccupancyMap& map) {
+  if (map.empty()) return nullptr;
+  return {{"source", map.source},
+          {"resolution_m", map.resolution},
+          {"occupied_voxels", map.VoxelCount()},
+          {"cells", map.cells.size()}};
 }
 
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
@@ -45,7 +56,8 @@ nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const Tas
           {"approach_direction", {a.x(), a.y(), a.z()}},
           {"cone_deg", task.approach.cone_angle * 180 / M_PI},
           {"filter_distance_m", task.filter.distance},
-          {"filter_angle_deg", task.filter.angle * 180 / M_PI}};
+          {"filter_angle_deg", task.filter.angle * 180 / M_PI},
+          {"map", MapJson(task.environment.map)}};
 }
 
 nlohmann::ordered_json ObjectJson(const ObjectModel& object) {
@@ -119,6 +131,7 @@ nlohmann::ordered_json RunSummaryJson(const pipeline::Evaluation& e) {
   return {{"counts", counts},
           {"approach", ApproachJson(e.approach)},
           {"collision_geometry", e.object_geometry},
+          {"map_geometry", e.map_geometry},
           {"resumed_episodes", e.resumed_episodes},
           {"simulated_steps", e.simulated_steps},
           {"timings_s", e.seconds}};

@@ -28,13 +28,16 @@ struct RunOptions {
   void AddInputs(CLI::App* cmd, bool required);
   std::uint64_t Seed(const TaskSpec& task) const;
   int Threads() const;
-  /// The task with --samples applied.
+  /// The task with --samples applied and its scanned map, if any, loaded or captured.
   TaskSpec LoadTask() const;
 };
 
 /// The settings of the grasp databases, as they go into every report.
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
                                             std::uint64_t seed);
+/// The scanned map of a task's environment (null for none): its source, resolution and
+/// occupied voxels.
+nlohmann::ordered_json MapJson(const OccupancyMap& map);
 /// The part and how its mesh was read.
 nlohmann::ordered_json ObjectJson(const ObjectModel& object);
 /// The counts of every grasp database and of the sampler's draws.

@@ -89,6 +89,7 @@ store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int t
                                      {"num_samples", task.sampling.num_samples},
                                      {"threads", threads}};
   settings["simulation"] = SimulationJson(task.simulation, pipeline::EvaluationOptions().wrench);
+  settings["map"] = MapJson(task.environment.map);
   return {"study", task.name, study.grippers[item.gripper].name, item.seed, settings.dump()};
 }
 

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "ge/core/error.h"
 #include "ge/core/parallel.h"
+#include "ge/scene_capture/scene_capture.h"
 #include "ge/sim/convex_decomposition.h"
 #include "progress.h"
 #include "study.h"
@@ -67,7 +68,8 @@ void Report(const store::Store& db, const fs::path& dir) {
 
 void RunStudyCommand(const StudyOptions& options) {
   const Shard shard = ParseShard(options.shard);
-  const StudySpec study = LoadStudyFile(options.study_file);
+  StudySpec study = LoadStudyFile(options.study_file);
+  for (TaskSpec& task : study.tasks) scene::ResolveMap(&task, sim::DefaultCacheDir());
   const nlohmann::ordered_json identity = StudyIdentity(study);
   const fs::path dir = MakeOutputDir(options.out);
   std::unique_ptr<store::Store> db = store::Store::Open(StorePath(dir));

@@ -201,10 +201,14 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const Sim
         MakeBodySpec(n.object, DecomposeConvex(n.object.mesh, decomposition, cache_dir)));
     d.X_WN.push_back(n.X_WN);
   }
-  d.map_boxes = internal::MergeVoxels(task.environment.map);
-  if (!d.map_boxes.empty()) {
-    d.map_report = std::to_string(task.environment.map.VoxelCount()) + " voxels as " +
-                   std::to_string(d.map_boxes.size()) + " boxes";
+  d.map_boxes = internal::MergeVoxels(task.environment.map, task.environment.planes);
+  if (!task.environment.map.empty()) {
+    const double voxel = std::pow(task.environment.map.resolution, 3);
+    std::int64_t boxed = 0;
+    for (const Eigen::AlignedBox3d& box : d.map_boxes) boxed += std::llround(box.volume() / voxel);
+    d.map_report = std::to_string(boxed) + " voxels as " + std::to_string(d.map_boxes.size()) +
+                   " boxes; " + std::to_string(task.environment.map.VoxelCount() - boxed) +
+                   " under a plane left to it";
   }
   const TriangleMesh jaw = JawMesh(gripper);
   const Eigen::AlignedBox3d bounds = jaw.Bounds();

@@ -23,9 +23,23 @@ std::uint64_t Key(int x, int y, int z) {
   return field(x) | field(y) << kBits | field(z) << (2 * kBits);
 }
 
+// True when the voxel of edge r at `centre` lies wholly in the solid below one of `planes`:
+// the plane already stands for it. A face within a thousandth of a voxel of the plane
+// counts as on it: an OctoMap's cell centres come in single precision.
+bool InsideAny(const std::vector<Plane>& planes, const Eigen::Vector3d& centre, double r) {
+  for (const Plane& plane : planes) {
+    if (plane.normal.dot(centre) + 0.5 * r * plane.normal.cwiseAbs().sum() <=
+        plane.offset + 1e-3 * r) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
-std::vector<Eigen::AlignedBox3d> MergeVoxels(const OccupancyMap& map) {
+std::vector<Eigen::AlignedBox3d> MergeVoxels(const OccupancyMap& map,
+                                             const std::vector<Plane>& planes) {
   std::vector<Eigen::AlignedBox3d> boxes;
   if (map.empty()) return boxes;
   const double r = map.resolution;
@@ -41,7 +55,12 @@ std::vector<Eigen::AlignedBox3d> MergeVoxels(const OccupancyMap& map) {
     const Eigen::Vector3i c = ((corner - origin) / r).array().round().cast<int>();
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        for (int k = 0; k < n; ++k) voxels.push_back(c + Eigen::Vector3i(i, j, k));
+        for (int k = 0; k < n; ++k) {
+          const Eigen::Vector3i v = c + Eigen::Vector3i(i, j, k);
+          if (!InsideAny(planes, origin + r * (v.cast<double>().array() + 0.5).matrix(), r)) {
+            voxels.push_back(v);
+          }
+        }
       }
     }
   }

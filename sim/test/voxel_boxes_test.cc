@@ -54,7 +54,7 @@ TEST(VoxelBoxesTest, RandomVoxelsAreCoveredExactlyOnce) {
       }
     }
   }
-  const std::vector<Eigen::AlignedBox3d> boxes = MergeVoxels(FromVoxels(voxels));
+  const std::vector<Eigen::AlignedBox3d> boxes = MergeVoxels(FromVoxels(voxels), {});
   ExpectExactCover(boxes, voxels);
   EXPECT_LT(boxes.size(), voxels.size());
 }
@@ -70,7 +70,7 @@ TEST(VoxelBoxesTest, MergedLeafCountsAsAllItsVoxels) {
       for (int k = 0; k < 4; ++k) voxels.insert({i, j, k});
     }
   }
-  const std::vector<Eigen::AlignedBox3d> boxes = MergeVoxels(map);
+  const std::vector<Eigen::AlignedBox3d> boxes = MergeVoxels(map, {});
   ExpectExactCover(boxes, voxels);
   EXPECT_EQ(boxes.size(), 2u);  // the cube, and the voxel on top of it
 }
@@ -86,7 +86,7 @@ TEST(VoxelBoxesTest, SlabsBecomeFarFewerBoxes) {
       for (int k = bottom; k < top; ++k) voxels.insert({i, j, k});
     }
   }
-  const std::vector<Eigen::AlignedBox3d> boxes = MergeVoxels(FromVoxels(voxels));
+  const std::vector<Eigen::AlignedBox3d> boxes = MergeVoxels(FromVoxels(voxels), {});
   ExpectExactCover(boxes, voxels);
   // Independent noise per column leaves runs of ~3 voxels in the layers it touches.
   EXPECT_LT(boxes.size(), voxels.size() / 2);
@@ -96,10 +96,29 @@ TEST(VoxelBoxesTest, SlabsBecomeFarFewerBoxes) {
   for (int i = -30; i < 30; ++i) {
     for (int j = -30; j < 30; ++j) flat.insert({{i, j, -2}, {i, j, -1}});
   }
-  EXPECT_EQ(MergeVoxels(FromVoxels(flat)).size(), 1u);
+  EXPECT_EQ(MergeVoxels(FromVoxels(flat), {}).size(), 1u);
 }
 
-TEST(VoxelBoxesTest, EmptyMapGivesNoBoxes) { EXPECT_TRUE(MergeVoxels(OccupancyMap{}).empty()); }
+TEST(VoxelBoxesTest, VoxelsWhollyUnderAPlaneAreLeftToIt) {
+  // Three layers straddling z = 0: k = -2 and -1 lie below it, k = 0 above.
+  std::set<Index> voxels, above;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      for (int k = -2; k <= 0; ++k) voxels.insert({i, j, k});
+      above.insert({i, j, 0});
+    }
+  }
+  ExpectExactCover(MergeVoxels(FromVoxels(voxels), {Plane{Eigen::Vector3d::UnitZ(), 0.0}}), above);
+  // A plane 1 mm lower cuts the k = -1 layer: only k = -2 lies wholly under it.
+  std::set<Index> upper = above;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) upper.insert({i, j, -1});
+  }
+  ExpectExactCover(MergeVoxels(FromVoxels(voxels), {Plane{Eigen::Vector3d::UnitZ(), -0.001}}),
+                   upper);
+}
+
+TEST(VoxelBoxesTest, EmptyMapGivesNoBoxes) { EXPECT_TRUE(MergeVoxels(OccupancyMap{}, {}).empty()); }
 
 }  // namespace
 }  // namespace ge::sim::internal

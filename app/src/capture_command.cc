@@ -1,0 +1,144 @@
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "ge/core/error.h"
+#include "ge/core/geometry.h"
+#include "ge/scene_capture/scene_capture.h"
+
+namespace ge::app {
+namespace {
+
+struct CaptureOptions {
+  std::string task;
+  std::string cloud;
+  std::string depth;
+  std::string intrinsics;
+  std::vector<double> camera_pose;  // x y z (m) roll pitch yaw (deg)
+  double resolution{0};             // m, when given
+  CLI::Option* resolution_option{nullptr};
+  std::string out;
+};
+
+std::string Number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", x);
+  return buffer;
+}
+
+std::string Millimetres(double metres) { return Number(1e3 * metres) + " mm"; }
+
+// The task's capture settings (or the defaults), with the scan named on the command line.
+CaptureSettings SettingsFor(const CaptureOptions& options, const TaskSpec& task) {
+  CaptureSettings s = task.environment.capture.value_or(CaptureSettings());
+  if (!options.cloud.empty() || !options.depth.empty()) {
+    s.cloud = options.cloud;
+    s.depth = options.depth;
+    s.intrinsics = options.intrinsics;
+  }
+  if (s.cloud.empty() == s.depth.empty()) {
+    ThrowInputError({"command line"},
+                    "capture needs --cloud FILE or --depth FILE --intrinsics FILE (or a task "
+                    "whose environment.capture names one)");
+  }
+  if (!s.depth.empty() && s.intrinsics.empty()) {
+    ThrowInputError({"command line"}, "--depth needs --intrinsics FILE (fx, fy, cx, cy)");
+  }
+  if (!options.camera_pose.empty()) {
+    const std::vector<double>& p = options.camera_pose;
+    s.X_AS = PoseFromXyzRpy({p[0], p[1], p[2]}, M_PI / 180 * Eigen::Vector3d(p[3], p[4], p[5]));
+  }
+  if (options.resolution_option->count() > 0) {
+    if (!(options.resolution > 0)) {
+      ThrowInputError({"command line"},
+                      "--resolution (" + Number(options.resolution) + ") must be positive (m)");
+    }
+    s.resolution = options.resolution;
+  }
+  return s;
+}
+
+void PrintStage(const char* stage, std::int64_t kept, const std::string& note = "") {
+  std::printf("  %-22s %9lld%s%s\n", stage, static_cast<long long>(kept), note.empty() ? "" : "  ",
+              note.c_str());
+}
+
+void PrintReport(const CaptureSettings& s, const scene::CaptureReport& r) {
+  PrintStage("points in", r.points_in);
+  PrintStage("finite", r.finite);
+  PrintStage("in the crop box", r.cropped, s.crop ? "" : "(no crop box)");
+  PrintStage("voxel grid", r.downsampled,
+             s.voxel_size > 0 ? Millimetres(s.voxel_size) + " cells" : "(none)");
+  PrintStage("outliers removed", r.inliers,
+             s.outlier_neighbours > 0
+                 ? "kept, " + std::to_string(s.outlier_neighbours) + " neighbours, " +
+                       std::to_string(s.outlier_stddev) + " sd"
+                 : "(none)");
+  if (!s.level) {
+    std::printf("  %-22s %9s  (levelling off)\n", "plane", "-");
+  } else if (!r.plane_found) {
+    std::printf("  %-22s %9s  no dominant plane: the scan is not levelled\n", "plane", "-");
+  } else {
+    const Eigen::Vector3d& n = r.plane_normal_A;
+    char note[160];
+    std::snprintf(note, sizeof note,
+                  "inliers; normal (%.3f, %.3f, %.3f), offset %.3f m in the scan frame; "
+                  "levelled to z = 0",
+                  n.x(), n.y(), n.z(), r.plane_offset_A);
+    PrintStage("plane", r.plane_inliers, note);
+  }
+  PrintStage("on object/neighbours", r.removed_parts, "removed");
+  PrintStage("ray-inserted", r.inserted);
+  const Eigen::Vector3d& o = r.sensor_origin_W;
+  char note[160];
+  std::snprintf(note, sizeof note, "occupied at %s (%lld free); sensor at (%.3f, %.3f, %.3f) m",
+                Millimetres(s.resolution).c_str(), static_cast<long long>(r.free_voxels), o.x(),
+                o.y(), o.z());
+  PrintStage("map voxels", r.occupied_voxels, note);
+}
+
+void RunCapture(const CaptureOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const TaskSpec task = LoadTaskFile(options.task);
+  const CaptureSettings settings = SettingsFor(options, task);
+  const scene::Scan scan = scene::ReadScan(settings);
+  std::printf("capture of %s for task %s\n", scan.source.c_str(), task.name.c_str());
+  scene::CaptureReport report;
+  const scene::SceneMap map = scene::Capture(scan, settings, scene::TaskParts(task), &report);
+  PrintReport(settings, report);
+  map.Save(options.out);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("-> %s (%.1f s)\n", options.out.c_str(), seconds);
+}
+
+}  // namespace
+
+void AddCaptureCommand(CLI::App* app) {
+  auto options = std::make_shared<CaptureOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "capture",
+      "Turn a scanned cell (a point cloud, or a depth image with its intrinsics) into an "
+      "OctoMap .bt for a task: clean, level on the dominant plane, remove the task's own "
+      "parts, ray-insert");
+  cmd->add_option("--task", options->task,
+                  "task file (YAML): its object and neighbours are removed from the scan, "
+                  "and its environment.capture settings are used")
+      ->required();
+  cmd->add_option("--cloud", options->cloud, "point cloud (.pcd or .ply)");
+  cmd->add_option("--depth", options->depth,
+                  "depth image: 16-bit PNG in mm, or 32-bit float EXR/TIFF in m");
+  cmd->add_option("--intrinsics", options->intrinsics, "YAML file of fx, fy, cx, cy (pixels)");
+  cmd->add_option("--camera-pose", options->camera_pose,
+                  "the sensor in the scan frame: x y z (m) roll pitch yaw (deg)")
+      ->expected(6);
+  options->resolution_option =
+      cmd->add_option("--resolution", options->resolution,
+                      "the map's finest cell in m (default: the task's, else 0.005)");
+  cmd->add_option("--out", options->out, "the map to write (.bt)")->required();
+  cmd->callback([options] { RunCapture(*options); });
+}
+
+}  // namespace ge::app
