@@ -71,5 +71,18 @@ TEST(ScanTask, EvaluateCompletesAndTheReportNamesTheMap) {
   EXPECT_GT(report["counts"]["episodes"].get<int>(), 0);
 }
 
+TEST(ScanTask, BuiltInScanExampleScoresTheSevenGrippersOnAGeneratedPart) {
+  testing::TempDir dir;
+  const testing::RunResult r =
+      testing::RunTool("evaluate --example-scan --samples 60 --out " + dir.Path("ex"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("scan_table_cylinder"), std::string::npos) << r.output;
+  const nlohmann::json report =
+      nlohmann::json::parse(testing::ReadFile(dir.Path("ex/report.json")));
+  ASSERT_EQ(report.size(), 7u);
+  EXPECT_EQ(report[0]["object"]["mesh"], "built-in");
+  EXPECT_GT(report[0]["settings"]["map"]["occupied_voxels"].get<int>(), 5000);
+}
+
 }  // namespace
 }  // namespace ge

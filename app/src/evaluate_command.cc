@@ -6,6 +6,7 @@
 #include "ge/core/gripper_file.h"
 #include "ge/core/reference.h"
 #include "ge/pipeline/evaluation.h"
+#include "ge/scene_capture/scene_capture.h"
 #include "ge/sim/convex_decomposition.h"
 #include "ge/store/store.h"
 #include "output.h"
@@ -14,8 +15,12 @@
 namespace ge::app {
 namespace {
 
+// The built-in scanned example reads the shared table scan, from the project's root.
+constexpr char kExampleScan[] = "../shared/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
+
 struct EvaluateOptions : RunOptions {
   bool example{false};
+  bool example_scan{false};
   std::string approach;  // "" : the task's planning.enabled
 };
 
@@ -130,20 +135,35 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
 }
 
 void RunEvaluate(const EvaluateOptions& options) {
-  if (options.example && (!options.task.empty() || !options.gripper.empty())) {
-    ThrowInputError({"command line"}, "--example takes no --task or --gripper");
+  const bool example = options.example || options.example_scan;
+  if (options.example && options.example_scan) {
+    ThrowInputError({"command line"}, "give one of --example and --example-scan");
   }
-  if (!options.example &&
-      (options.task.empty() || options.gripper.empty() || options.out.empty())) {
+  if (example && (!options.task.empty() || !options.gripper.empty())) {
+    ThrowInputError({"command line"}, "--example and --example-scan take no --task or --gripper");
+  }
+  if (!example && (options.task.empty() || options.gripper.empty() || options.out.empty())) {
     ThrowInputError({"command line"}, "evaluate needs --task, --gripper and --out (or --example)");
   }
-  TaskSpec task = options.example ? ExampleTableTask(options.samples > 0 ? options.samples : 500)
-                                  : options.LoadTask();
+  const std::int64_t example_samples = options.samples > 0 ? options.samples : 500;
+  TaskSpec task;
+  if (options.example) {
+    task = ExampleTableTask(example_samples);
+  } else if (options.example_scan) {
+    if (!std::filesystem::is_regular_file(kExampleScan)) {
+      ThrowInputError({kExampleScan},
+                      "--example-scan reads this scan: run it from the project's root, beside "
+                      "../shared");
+    }
+    task = ExampleScanTask(example_samples, kExampleScan);
+    scene::ResolveMap(&task, sim::DefaultCacheDir());
+  } else {
+    task = options.LoadTask();
+  }
   // --approach is given: it overrides the task's planning.enabled.
   if (!options.approach.empty()) task.planning.enabled = options.approach == "planned";
   const std::vector<GripperDesign> grippers =
-      options.example ? ReferenceGrippers()
-                      : std::vector<GripperDesign>{LoadGripperFile(options.gripper)};
+      example ? ReferenceGrippers() : std::vector<GripperDesign>{LoadGripperFile(options.gripper)};
   const std::uint64_t seed = options.Seed(task);
 
   pipeline::EvaluationOptions eval;
@@ -164,8 +184,8 @@ void RunEvaluate(const EvaluateOptions& options) {
   std::vector<Scored> scored;
   for (const GripperDesign& gripper : grippers) {
     const std::int64_t run =
-        db ? db->BeginRun({"evaluate", options.example ? "built-in" : options.task,
-                           options.example ? "built-in" : options.gripper, seed, settings.dump()})
+        db ? db->BeginRun({"evaluate", example ? "built-in" : options.task,
+                           example ? "built-in" : options.gripper, seed, settings.dump()})
            : 0;
     scored.push_back({gripper.name, pipeline::Evaluate(task, gripper, eval, db.get(), run)});
     if (db) db->FinishRun(run, RunSummaryJson(scored.back().evaluation).dump());
@@ -197,6 +217,10 @@ void AddEvaluateCommand(CLI::App* app) {
   cmd->add_flag("--example", options->example,
                 "the built-in table scene (nine cylinders, top approach within 45 deg) with "
                 "the seven reference grippers; needs no files (default 500 samples)");
+  cmd->add_flag("--example-scan", options->example_scan,
+                "the built-in scanned cell (a real stereo scan of a table with a mug, "
+                "../shared/data/clouds/, captured into a 5 mm OctoMap) with a cylinder beside "
+                "the mug and the seven reference grippers (default 500 samples)");
   cmd->add_option("--approach", options->approach,
                   "planned: plan each approach inside the cone, targets without a path are "
                   "unreachable; straight: every target along its own approach axis "

@@ -54,9 +54,22 @@ nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
     }
     return list;
   };
+  nlohmann::ordered_json tasks = entries(study.tasks, study.task_files);
+  for (std::size_t i = 0; i < study.tasks.size(); ++i) {
+    // A scanned map is more input than the task file: the scan may change under it.
+    const OccupancyMap& map = study.tasks[i].environment.map;
+    if (map.empty()) continue;
+    Fnv1a h;
+    h.AddValue(map.resolution);
+    for (const OccupancyMap::Cell& cell : map.cells) {
+      h.Add(cell.centre.data(), 3 * sizeof(double));
+      h.AddValue(cell.size);
+    }
+    tasks[i]["map_digest"] = Hex64(h.value());
+  }
   return {{"name", study.name},
           {"grippers", entries(study.grippers, study.gripper_files)},
-          {"tasks", entries(study.tasks, study.task_files)},
+          {"tasks", tasks},
           {"seeds", study.seeds},
           {"samples", study.samples ? nlohmann::ordered_json(*study.samples) : nullptr}};
 }

@@ -22,6 +22,7 @@ struct RunResult {
   std::uint64_t seed{0};
   metrics::GripperMetrics metrics;
   std::vector<std::pair<std::string, double>> counts;  // in column order
+  Json map;                                            // the task's scanned map, or null
 };
 
 std::int64_t StageCount(const std::vector<store::StageInfo>& stages, const std::string& name) {
@@ -34,6 +35,7 @@ RunResult ReadRun(const store::Store& db, const store::RunRecord& record) {
   r.task = record.info.task_file;
   r.gripper = record.info.gripper_file;
   r.seed = record.info.seed;
+  r.map = Json::parse(record.info.settings_json).value("map", Json());
   const std::vector<store::StageInfo> stages = db.Stages(record.id);
   const std::vector<EpisodeRecord> episodes = db.ReadEpisodes(record.id);
   r.metrics = metrics::ComputeGripperMetrics(episodes, StageCount(stages, "filtered_targets"),
@@ -154,6 +156,7 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
   for (const std::string& task : tasks) {
     TaskSummary summary{task, {}};
     Json gripper_reports = Json::array();
+    Json map;  // the same in every run of the task: the study's identity holds its digest
     for (const std::string& gripper : grippers) {
       GripperSummary g{gripper, {}, {}, {}, {}, {}};
       std::vector<std::optional<double>> s, c, w, w20;
@@ -162,6 +165,7 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
         const auto it = runs.find({task, gripper, seed});
         if (it == runs.end()) continue;
         const RunResult& r = it->second;
+        map = r.map;
         const metrics::GripperMetrics& m = r.metrics;
         g.repeats.push_back({seed, m.success_ratio, m.coverage, m.wrench, m.wrench_top20});
         s.push_back(m.success_ratio);
@@ -232,6 +236,7 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
     if (summary.grippers.empty()) continue;
     task_reports.push_back(
         {{"task", task},
+         {"map", map},
          {"grippers", gripper_reports},
          {"separability",
           {{"definition",

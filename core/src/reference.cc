@@ -28,6 +28,20 @@ void Cutout(GripperDesign* g) {
   g->jaw.cutout = {CutoutType::kPrismatic, 0.01, 2 * M_PI / 3, 0, 0.02};
 }
 
+// A cylinder standing on the table z = 0, approached from the top within 45 degrees.
+TaskSpec TopPick(const std::string& name, std::int64_t num_samples) {
+  TaskSpec task;
+  task.name = name;
+  task.source = "built-in";
+  task.object = MakeObjectModel("cylinder", MakeCylinderMesh(0.02, 0.1, 32), 1.0, 0.4);
+  task.environment.planes.push_back({Eigen::Vector3d::UnitZ(), 0.0});
+  task.approach.direction = -Eigen::Vector3d::UnitZ();
+  task.approach.cone_angle = M_PI / 4;
+  task.sampling.num_samples = num_samples;
+  task.seed = 1;
+  return task;
+}
+
 }  // namespace
 
 std::vector<GripperDesign> ReferenceGrippers() {
@@ -43,13 +57,20 @@ std::vector<GripperDesign> ReferenceGrippers() {
   return out;
 }
 
+TaskSpec ExampleScanTask(std::int64_t num_samples, const std::string& cloud) {
+  TaskSpec task = TopPick("scan_table_cylinder", num_samples);
+  task.X_WO.translation() = Eigen::Vector3d(-0.14, -0.11, 0);
+  CaptureSettings capture;
+  capture.cloud = cloud;
+  // The camera looks along -z of the scan frame: the table and the mug lie within 1.5 m.
+  capture.crop = Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, -1.5), Eigen::Vector3d(3, 3, 0));
+  task.environment.capture = capture;
+  return task;
+}
+
 TaskSpec ExampleTableTask(std::int64_t num_samples) {
-  constexpr double kRadius = 0.02, kHeight = 0.1, kCell = 0.075;
-  TaskSpec task;
-  task.name = "table_cylinders";
-  task.source = "built-in";
-  task.object = MakeObjectModel("cylinder", MakeCylinderMesh(kRadius, kHeight, 32), 1.0, 0.4);
-  task.environment.planes.push_back({Eigen::Vector3d::UnitZ(), 0.0});
+  constexpr double kCell = 0.075;
+  TaskSpec task = TopPick("table_cylinders", num_samples);
   for (int i = -1; i <= 1; ++i) {
     for (int j = -1; j <= 1; ++j) {
       if (i == 0 && j == 0) continue;
@@ -59,10 +80,6 @@ TaskSpec ExampleTableTask(std::int64_t num_samples) {
       task.neighbours.push_back(n);
     }
   }
-  task.approach.direction = -Eigen::Vector3d::UnitZ();
-  task.approach.cone_angle = M_PI / 4;
-  task.sampling.num_samples = num_samples;
-  task.seed = 1;
   return task;
 }
 

@@ -17,4 +17,10 @@ std::vector<GripperDesign> ReferenceGrippers();
 /// approached from the top within 45 degrees. `num_samples` sets sampling.n.
 TaskSpec ExampleTableTask(std::int64_t num_samples);
 
+/// A scanned cell, built in code: the stereo scan of a table with a mug at `cloud` (cropped
+/// to 1.5 m, levelled, a 5 mm map) and a generated cylinder (r 20 mm, h 100 mm, 1 kg)
+/// standing on the table 13 cm from the mug, approached from the top within 45 degrees.
+/// The map is captured when scene::ResolveMap is called. `num_samples` sets sampling.n.
+TaskSpec ExampleScanTask(std::int64_t num_samples, const std::string& cloud);
+
 }  // namespace ge
