@@ -72,10 +72,9 @@ void PrintReport(const CaptureSettings& s, const scene::CaptureReport& r) {
   PrintStage("voxel grid", r.downsampled,
              s.voxel_size > 0 ? Millimetres(s.voxel_size) + " cells" : "(none)");
   PrintStage("outliers removed", r.inliers,
-             s.outlier_neighbours > 0
-                 ? "kept, " + std::to_string(s.outlier_neighbours) + " neighbours, " +
-                       std::to_string(s.outlier_stddev) + " sd"
-                 : "(none)");
+             s.outlier_neighbours > 0 ? "kept, " + std::to_string(s.outlier_neighbours) +
+                                            " neighbours, " + Number(s.outlier_stddev) + " sd"
+                                      : "(none)");
   if (!s.level) {
     std::printf("  %-22s %9s  (levelling off)\n", "plane", "-");
   } else if (!r.plane_found) {
