@@ -74,11 +74,7 @@ CaptureSettings ReadCapture(MapReader& in) {
   c.remove_tolerance = in.Length("remove_tolerance", c.remove_tolerance);
   c.resolution = in.Length("resolution", c.resolution);
   c.max_range = in.Length("max_range", c.max_range);
-  try {
-    c.ValidateOrThrow();
-  } catch (const InputError& e) {
-    ThrowInputError(internal::LocationOf(in.file(), in.node()), e.what());
-  }
+  internal::ValidateAt(in, c);
   in.Finish();
   return c;
 }
@@ -241,12 +237,7 @@ TaskSpec LoadTaskFile(const std::string& path) {
     sp.max_time = s->Number("max_time", sp.max_time);
     sp.slip_limit = s->Length("slip_limit", sp.slip_limit);
     sp.shake = s->Bool("shake", sp.shake);
-    try {
-      sp.ValidateOrThrow();
-    } catch (const InputError& e) {
-      // The checks name the field; the file and line come from here.
-      ThrowInputError(internal::LocationOf(in.file(), s->node()), e.what());
-    }
+    internal::ValidateAt(*s, sp);
     s->Finish();
   }
   if (std::optional<MapReader> s = in.MaybeMap("planning")) {
@@ -257,11 +248,7 @@ TaskSpec LoadTaskFile(const std::string& path) {
     pp.time_budget = s->Number("time_budget", pp.time_budget);
     pp.resolution = s->Length("resolution", pp.resolution);
     pp.workspace_margin = s->Length("workspace_margin", pp.workspace_margin);
-    try {
-      pp.ValidateOrThrow();
-    } catch (const InputError& e) {
-      ThrowInputError(internal::LocationOf(in.file(), s->node()), e.what());
-    }
+    internal::ValidateAt(*s, pp);
     s->Finish();
   }
   const std::int64_t seed = in.Integer("seed", 0);

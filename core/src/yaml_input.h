@@ -74,4 +74,15 @@ class MapReader {
   std::set<std::string> known_;
 };
 
+/// Runs settings.ValidateOrThrow(), whose messages name the field and its value, and
+/// blames what it throws on the file and line of the mapping `in` reads.
+template <typename Settings>
+void ValidateAt(const MapReader& in, const Settings& settings) {
+  try {
+    settings.ValidateOrThrow();
+  } catch (const InputError& e) {
+    ThrowInputError(LocationOf(in.file(), in.node()), e.what());
+  }
+}
+
 }  // namespace ge::internal
