@@ -132,6 +132,13 @@ class FixedThresholdCompound : public btCompoundShape {
   btScalar getContactBreakingThreshold(btScalar) const override { return kContactThreshold; }
 };
 
+// A btBoxShape of half extents `half` (m): the static boxes of the environment and the map.
+std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) {
+  auto shape = std::make_unique<btBoxShape>(ToBt(half));
+  shape->setMargin(margin);
+  return shape;
+}
+
 std::unique_ptr<btCompoundShape> MakeCompound(
     const std::vector<std::vector<Eigen::Vector3d>>& hulls, double margin,
     std::vector<std::unique_ptr<btCollisionShape>>* owned) {
@@ -243,6 +250,8 @@ class SimWorkspace::Impl {
  private:
   // A box of half extents `half` (m) as a convex hull with polyhedral features; owned here.
   btCollisionShape* AddBoxHull(const Eigen::Vector3d& half, double margin);
+  // Places `shape` (owned here from now on) in the static environment at X_W.
+  void AddStatic(std::unique_ptr<btCollisionShape> shape, const btTransform& X_W);
 
   // One episode's world. Built afresh for every episode from the workspace's shapes.
   struct World;
@@ -271,6 +280,13 @@ btCollisionShape* SimWorkspace::Impl::AddBoxHull(const Eigen::Vector3d& half, do
   return out;
 }
 
+void SimWorkspace::Impl::AddStatic(std::unique_ptr<btCollisionShape> shape,
+                                   const btTransform& X_W) {
+  static_shapes_.push_back(shape.get());
+  static_poses_.push_back(X_W);
+  owned_.push_back(std::move(shape));
+}
+
 SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
   const double margin = m_.params.collision_margin;
   object_shape_ = MakeCompound(m_.object.hulls_P, margin, &owned_);
@@ -292,17 +308,11 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
   base_shape_->addChildShape(ToBt(X_GBase(m_.gripper)),
                              AddBoxHull(0.5 * BaseSize(m_.gripper), margin));
   for (const Plane& plane : m_.environment.planes) {
-    auto shape = std::make_unique<btStaticPlaneShape>(ToBt(plane.normal), plane.offset);
-    static_shapes_.push_back(shape.get());
-    static_poses_.push_back(btTransform::getIdentity());
-    owned_.push_back(std::move(shape));
+    AddStatic(std::make_unique<btStaticPlaneShape>(ToBt(plane.normal), plane.offset),
+              btTransform::getIdentity());
   }
   for (const Box& box : m_.environment.boxes) {
-    auto shape = std::make_unique<btBoxShape>(ToBt(0.5 * box.size));
-    shape->setMargin(margin);
-    static_shapes_.push_back(shape.get());
-    static_poses_.push_back(ToBt(box.X_WB));
-    owned_.push_back(std::move(shape));
+    AddStatic(MakeBox(0.5 * box.size, margin), ToBt(box.X_WB));
   }
   for (const StaticMesh& mesh : m_.environment.meshes) {
     // Bullet keeps pointers into the index and vertex arrays of the interface.
@@ -313,9 +323,7 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
     }
     auto shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
     shape->setMargin(margin);
-    static_shapes_.push_back(shape.get());
-    static_poses_.push_back(ToBt(mesh.X_WM));
-    owned_.push_back(std::move(shape));
+    AddStatic(std::move(shape), ToBt(mesh.X_WM));
     triangle_meshes_.push_back(std::move(triangles));
   }
   if (!m_.map_boxes.empty()) {
@@ -324,15 +332,12 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
     // smaller of its two, so a small map would shrink every contact's threshold.
     auto map = std::make_unique<FixedThresholdCompound>(static_cast<int>(m_.map_boxes.size()));
     for (const Eigen::AlignedBox3d& box : m_.map_boxes) {
-      auto shape = std::make_unique<btBoxShape>(ToBt(0.5 * box.sizes()));
-      shape->setMargin(margin);
-      map->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(box.center())), shape.get());
-      owned_.push_back(std::move(shape));
+      auto child = MakeBox(0.5 * box.sizes(), margin);
+      map->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(box.center())), child.get());
+      owned_.push_back(std::move(child));
     }
     map->setMargin(margin);
-    static_shapes_.push_back(map.get());
-    static_poses_.push_back(btTransform::getIdentity());
-    owned_.push_back(std::move(map));
+    AddStatic(std::move(map), btTransform::getIdentity());
   }
 }
 
