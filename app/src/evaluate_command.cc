@@ -6,7 +6,6 @@
 #include "ge/core/gripper_file.h"
 #include "ge/core/reference.h"
 #include "ge/pipeline/evaluation.h"
-#include "ge/scene_capture/scene_capture.h"
 #include "ge/sim/convex_decomposition.h"
 #include "ge/store/store.h"
 #include "output.h"
@@ -156,7 +155,7 @@ void RunEvaluate(const EvaluateOptions& options) {
                       "../shared");
     }
     task = ExampleScanTask(example_samples, kExampleScan);
-    scene::ResolveMap(&task, sim::DefaultCacheDir());
+    ResolveTaskMap(&task);
   } else {
     task = options.LoadTask();
   }

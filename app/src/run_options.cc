@@ -32,9 +32,11 @@ int RunOptions::Threads() const { return threads > 0 ? threads : HardwareThreads
 TaskSpec RunOptions::LoadTask() const {
   TaskSpec t = LoadTaskFile(task);
   if (samples > 0) t.sampling.num_samples = samples;
-  scene::ResolveMap(&t, sim::DefaultCacheDir());
+  ResolveTaskMap(&t);
   return t;
 }
+
+void ResolveTaskMap(TaskSpec* task) { scene::ResolveMap(task, sim::DefaultCacheDir()); }
 
 nlohmann::ordered_json MapJson(const OccupancyMap& map) {
   if (map.empty()) return nullptr;

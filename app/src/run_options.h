@@ -32,6 +32,10 @@ struct RunOptions {
   TaskSpec LoadTask() const;
 };
 
+/// Loads or captures the task's scanned map, if it names one, with the maps cached beside
+/// the convex decompositions.
+void ResolveTaskMap(TaskSpec* task);
+
 /// The settings of the grasp databases, as they go into every report.
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
                                             std::uint64_t seed);

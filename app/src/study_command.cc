@@ -7,9 +7,9 @@
 #include "commands.h"
 #include "ge/core/error.h"
 #include "ge/core/parallel.h"
-#include "ge/scene_capture/scene_capture.h"
 #include "ge/sim/convex_decomposition.h"
 #include "progress.h"
+#include "run_options.h"
 #include "study.h"
 #include "study_report.h"
 
@@ -69,7 +69,7 @@ void Report(const store::Store& db, const fs::path& dir) {
 void RunStudyCommand(const StudyOptions& options) {
   const Shard shard = ParseShard(options.shard);
   StudySpec study = LoadStudyFile(options.study_file);
-  for (TaskSpec& task : study.tasks) scene::ResolveMap(&task, sim::DefaultCacheDir());
+  for (TaskSpec& task : study.tasks) ResolveTaskMap(&task);
   const nlohmann::ordered_json identity = StudyIdentity(study);
   const fs::path dir = MakeOutputDir(options.out);
   std::unique_ptr<store::Store> db = store::Store::Open(StorePath(dir));
