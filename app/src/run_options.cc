@@ -103,7 +103,7 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
           {"max_time_s", p.max_time},
           {"slip_limit_m", p.slip_limit},
           {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
-          {"contact_threshold_m", 0.0025},
+          {"contact_threshold_m", p.contact_threshold},
           {"jaws", "held by their guides: they slide, never turn"},
           {"convergence_check",
            "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "

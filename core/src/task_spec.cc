@@ -1,5 +1,7 @@
 #include "ge/core/task_spec.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "ge/core/mesh_io.h"
@@ -142,6 +144,7 @@ void SimParams::ValidateOrThrow() const {
   require(approach_speed > 0, "approach_speed", approach_speed, "be positive");
   require(close_timeout > 0, "close_timeout", close_timeout, "be positive");
   require(rest_speed > 0, "rest_speed", rest_speed, "be positive");
+  require(rest_time >= 0, "rest_time", rest_time, "be zero or more");
   require(settle_time >= 0, "settle_time", settle_time, "be zero or more");
   require(lift_height >= 0, "lift_height", lift_height, "be zero or more");
   require(lift_speed > 0, "lift_speed", lift_speed, "be positive");
@@ -151,6 +154,20 @@ void SimParams::ValidateOrThrow() const {
   require(collision_margin > 0 && collision_margin < 0.01, "collision_margin", collision_margin,
           "be in (0, 0.01) m");
   require(jaw_mass > 0, "jaw_mass", jaw_mass, "be positive");
+  require(max_body_speed > 0, "max_body_speed", max_body_speed, "be positive");
+  require(max_penetration > 0, "max_penetration", max_penetration, "be positive");
+  require(penetration_time > 0, "penetration_time", penetration_time, "be positive");
+  require(crash_time >= 0, "crash_time", crash_time, "be zero or more");
+  require(touch_distance > 0, "touch_distance", touch_distance, "be positive");
+  require(contact_threshold >= touch_distance, "contact_threshold", contact_threshold,
+          "be at least touch_distance");
+  require(patch_time > 0, "patch_time", patch_time, "be positive");
+  require(shake_amplitude >= 0, "shake_amplitude", shake_amplitude, "be zero or more");
+  require(shake_frequency > 0, "shake_frequency", shake_frequency, "be positive");
+}
+
+int SimParams::Steps(double seconds) const {
+  return std::max(1, static_cast<int>(std::lround(seconds / time_step)));
 }
 
 void PlanningParams::ValidateOrThrow() const {

@@ -17,16 +17,9 @@
 namespace ge::sim {
 namespace {
 
-constexpr double kGravity = 9.81;    // m/s^2
-constexpr double kTouching = 0.002;  // m: manifold points this close count as contact
+constexpr double kGravity = 9.81;  // m/s^2
 constexpr double kEnvironmentFriction = 0.5;
-// m: contact points are made within, and kept up to, this distance. Bullet's default scales
-// it with each shape's size (1-3 mm here). S moves by at most 0.03 between 2.5 and 5 mm.
-constexpr double kContactThreshold = 0.0025;
-constexpr int kPatchSteps = 24;  // the hold's last 0.1 s at 240 Hz
-constexpr int kDeepSteps = 3;
 constexpr btScalar kGuideErp = 0.8f;
-constexpr int kCrashEcho = 12;  // steps
 
 // Bullet's Debian build is single precision: values cross over as floats.
 btVector3 ToBt(const Eigen::Vector3d& v) {
@@ -124,12 +117,17 @@ BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& part
   return spec;
 }
 
-// A compound with the fixed contact threshold.
+// A compound with a fixed contact threshold (SimParams::contact_threshold). Bullet's default
+// scales it with each shape's size (1-3 mm here). S moves by at most 0.03 between 2.5 and 5 mm.
 class FixedThresholdCompound : public btCompoundShape {
  public:
-  explicit FixedThresholdCompound(int children = 0)
-      : btCompoundShape(/*enableDynamicAabbTree=*/true, children) {}
-  btScalar getContactBreakingThreshold(btScalar) const override { return kContactThreshold; }
+  explicit FixedThresholdCompound(double threshold, int children = 0)
+      : btCompoundShape(/*enableDynamicAabbTree=*/true, children),
+        threshold_(static_cast<btScalar>(threshold)) {}
+  btScalar getContactBreakingThreshold(btScalar) const override { return threshold_; }
+
+ private:
+  btScalar threshold_;
 };
 
 // A btBoxShape of half extents `half` (m): the static boxes of the environment and the map.
@@ -140,9 +138,11 @@ std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) 
 }
 
 std::unique_ptr<btCompoundShape> MakeCompound(
-    const std::vector<std::vector<Eigen::Vector3d>>& hulls, double margin,
+    const std::vector<std::vector<Eigen::Vector3d>>& hulls, const SimParams& p,
     std::vector<std::unique_ptr<btCollisionShape>>* owned) {
-  auto compound = std::make_unique<FixedThresholdCompound>(static_cast<int>(hulls.size()));
+  const double margin = p.collision_margin;
+  auto compound =
+      std::make_unique<FixedThresholdCompound>(p.contact_threshold, static_cast<int>(hulls.size()));
   for (const std::vector<Eigen::Vector3d>& hull : hulls) {
     auto shape = std::make_unique<btConvexHullShape>();
     for (const Eigen::Vector3d& p : hull) shape->addPoint(ToBt(p), false);
@@ -274,7 +274,7 @@ btCollisionShape* SimWorkspace::Impl::AddBoxHull(const Eigen::Vector3d& half, do
     corners.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
                          (i & 4) ? h.z() : -h.z());
   }
-  std::unique_ptr<btCompoundShape> shape = MakeCompound({corners}, margin, &owned_);
+  std::unique_ptr<btCompoundShape> shape = MakeCompound({corners}, m_.params, &owned_);
   btCollisionShape* out = shape.get();
   owned_.push_back(std::move(shape));
   return out;
@@ -289,9 +289,9 @@ void SimWorkspace::Impl::AddStatic(std::unique_ptr<btCollisionShape> shape,
 
 SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
   const double margin = m_.params.collision_margin;
-  object_shape_ = MakeCompound(m_.object.hulls_P, margin, &owned_);
+  object_shape_ = MakeCompound(m_.object.hulls_P, m_.params, &owned_);
   for (const BodySpec& n : m_.neighbours) {
-    neighbour_shapes_.push_back(MakeCompound(n.hulls_P, margin, &owned_));
+    neighbour_shapes_.push_back(MakeCompound(n.hulls_P, m_.params, &owned_));
   }
   if (m_.gripper.HasBoxJaws()) {
     // A hull of the box's corners, not a btBoxShape: with polyhedral features on both,
@@ -299,12 +299,12 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
     // The hull's margin lies outside its points, so the corners come in by the margin.
     jaw_shape_ = AddBoxHull(0.5 * m_.jaw_box_size, margin);
   } else {
-    auto compound = MakeCompound(m_.jaw_hulls_C, margin, &owned_);
+    auto compound = MakeCompound(m_.jaw_hulls_C, m_.params, &owned_);
     jaw_shape_ = compound.get();
     owned_.push_back(std::move(compound));
   }
   // The base is a compound so that its body frame can be the gripper frame G itself.
-  base_shape_ = std::make_unique<FixedThresholdCompound>();
+  base_shape_ = std::make_unique<FixedThresholdCompound>(m_.params.contact_threshold);
   base_shape_->addChildShape(ToBt(X_GBase(m_.gripper)),
                              AddBoxHull(0.5 * BaseSize(m_.gripper), margin));
   for (const Plane& plane : m_.environment.planes) {
@@ -330,7 +330,8 @@ SimWorkspace::Impl::Impl(const SimModel& model) : m_(model.data()) {
     // One static body of boxes: its compound's tree pairs a body with the boxes near it
     // only. A fixed threshold: Bullet's own scales with a shape's extent and a pair takes the
     // smaller of its two, so a small map would shrink every contact's threshold.
-    auto map = std::make_unique<FixedThresholdCompound>(static_cast<int>(m_.map_boxes.size()));
+    auto map = std::make_unique<FixedThresholdCompound>(m_.params.contact_threshold,
+                                                        static_cast<int>(m_.map_boxes.size()));
     for (const Eigen::AlignedBox3d& box : m_.map_boxes) {
       auto child = MakeBox(0.5 * box.sizes(), margin);
       map->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(box.center())), child.get());
@@ -524,8 +525,9 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
   const double dt = p.time_step;
   const int approach_steps = static_cast<int>(approach_poses.size()) - 1;
   const int max_steps = static_cast<int>(std::ceil(p.max_time / dt));
+  const int rest_steps = p.Steps(p.rest_time);
   auto speed = [](const btRigidBody* b) { return b->getLinearVelocity().length(); };
-  // Calls visit(point, a_is_body0) for every point closer than kTouching between a and b.
+  // Calls visit(point, a_is_body0) for every point closer than touch_distance between a, b.
   auto for_each_touch = [&](const btCollisionObject* a, const btCollisionObject* b, auto&& visit) {
     for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
       const btPersistentManifold* m = w.dispatcher.getManifoldByIndexInternal(i);
@@ -533,7 +535,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
       if (!a_first && !(m->getBody0() == b && m->getBody1() == a)) continue;
       for (int k = 0; k < m->getNumContacts(); ++k) {
         const btManifoldPoint& c = m->getContactPoint(k);
-        if (c.getDistance() < kTouching) visit(c, a_first);
+        if (c.getDistance() < p.touch_distance) visit(c, a_first);
       }
     }
   };
@@ -545,6 +547,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
   bool unstable = false;
   bool hit_fixed = false;
   bool blocked = false;
+  const int deep_limit = p.Steps(p.penetration_time);
   int deep_steps = 0;        // consecutive steps with a penetration deeper than the limit
   bool deep_is_jam = false;  // that run of steps is the gripper jamming, not the physics
   const char* phase = "approach";
@@ -559,7 +562,8 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
     return "a fixed obstacle";
   };
   // The approach and the few steps in which a crash at its end still shows.
-  auto in_approach = [&] { return out.steps <= approach_steps + kCrashEcho; };
+  const int crash_steps = p.Steps(p.crash_time);
+  auto in_approach = [&] { return out.steps <= approach_steps + crash_steps; };
   auto is_neighbour = [&](const btCollisionObject* o) {
     return std::find(w.neighbours.begin(), w.neighbours.end(), o) != w.neighbours.end();
   };
@@ -611,7 +615,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
       }
     }
     // A jaw slamming onto an edge as the part slips out can overshoot for a step; a
-    // penetration the solver cannot undo within kDeepSteps steps is a blow-up.
+    // penetration the solver cannot undo within penetration_time is a blow-up.
     deep_steps = deepest < -p.max_penetration ? deep_steps + 1 : 0;
     // A crash shows in the contacts a few steps after the base stops: count those steps
     // as the approach's. The scene starts at rest, so neighbours pressed into something
@@ -620,13 +624,13 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
       deep_is_jam = in_approach() || is_neighbour(deepest_manifold->getBody0()) ||
                     is_neighbour(deepest_manifold->getBody1());
     }
-    if (deep_steps >= kDeepSteps) {
+    if (deep_steps >= deep_limit) {
       // A jam is the kinematic gripper driving into a body it cannot push out of the way:
       // an obstacle in its path, not a failure of the physics.
       flag(deep_is_jam ? &blocked : &unstable,
            "penetration of " + std::to_string(-deepest * 1000) + " mm between " +
                name(deepest_manifold->getBody0()) + " and " + name(deepest_manifold->getBody1()) +
-               " for " + std::to_string(kDeepSteps) + " steps");
+               " for " + std::to_string(deep_limit) + " steps");
     }
     return !unstable && !hit_fixed && !blocked;
   };
@@ -681,13 +685,13 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
   const int close_steps = static_cast<int>(std::ceil(p.close_timeout / dt));
   int still = 0;
   double last_sum = HalfOpening(*w.sliders[0]) + HalfOpening(*w.sliders[1]);
-  for (int i = 0; i < close_steps && still <= p.rest_steps; ++i) {
+  for (int i = 0; i < close_steps && still <= rest_steps; ++i) {
     if (!step(X_WG, -g.max_speed)) return *stopped();
     const double sum = HalfOpening(*w.sliders[0]) + HalfOpening(*w.sliders[1]);
     const double rate = std::abs(sum - last_sum) / dt;
     last_sum = sum;
     // Not stalled before the jaws have had the time to get going.
-    still = (i > p.rest_steps && rate < p.rest_speed) ? still + 1 : 0;
+    still = (i > rest_steps && rate < p.rest_speed) ? still + 1 : 0;
   }
   if (!touches(w.jaws[0], w.object) || !touches(w.jaws[1], w.object)) {
     return finish(Outcome::kFailure, FailureReason::kMissed);
@@ -698,7 +702,7 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
   int settle_steps = static_cast<int>(std::ceil(p.settle_time / dt));
   while (settle_steps > 0) {
     if (!step(X_WG, -g.max_speed)) return *stopped();
-    if (still > p.rest_steps) {
+    if (still > rest_steps) {
       --settle_steps;
     } else {
       still = speed(w.object) < p.rest_speed ? still + 1 : 0;
@@ -719,17 +723,18 @@ EpisodeOutcome SimWorkspace::Impl::Run(const GraspRecord& grasp,
   const Eigen::Isometry3d X_WGlift = X_WGt;
   phase = "hold";
   const int hold_steps = static_cast<int>(std::ceil(p.hold_time / dt));
+  const int patch_steps = p.Steps(p.patch_time);
   for (int i = 1; i <= hold_steps; ++i) {
     X_WGt = X_WGlift;
     if (p.shake) {
-      // +-2 cm along world x at 2 Hz: a pick-and-place transfer's jolts.
+      // Along world x about the lifted pose: a pick-and-place transfer's jolts.
       const double t = i * dt;
-      X_WGt =
-          Eigen::Translation3d(Eigen::Vector3d(0.02 * std::sin(2 * M_PI * 2 * t), 0, 0)) * X_WGlift;
+      const double x = p.shake_amplitude * std::sin(2 * M_PI * p.shake_frequency * t);
+      X_WGt = Eigen::Translation3d(Eigen::Vector3d(x, 0, 0)) * X_WGlift;
     }
     if (!step(X_WGt, -g.max_speed)) return *stopped();
     if (auto s = stopped()) return *s;
-    if (i > hold_steps - kPatchSteps) gather_patches();
+    if (i > hold_steps - patch_steps) gather_patches();
   }
 
   // --- Verdict. ------------------------------------------------------------------------
