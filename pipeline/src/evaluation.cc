@@ -109,10 +109,11 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
     if (rec.outcome == Outcome::kSuccess || rec.outcome == Outcome::kInterference) {
       rec.epsilon = metrics::FerrariCannyEpsilon(out.contacts, com, task.object.torque_radius,
                                                  options.wrench);
-      if (rec.epsilon < task.thresholds.w_min) {
-        rec.outcome = Outcome::kFailure;
-        rec.reason = FailureReason::kLowWrench;
-      }
+      out.figures.epsilon = rec.epsilon;
+      const sim::EpisodeVerdict verdict =
+          sim::Verdict(out.figures, task.thresholds, task.simulation.slip_limit);
+      rec.outcome = verdict.outcome;
+      rec.reason = verdict.reason;
     }
     steps[i] = out.steps;
     record(i, rec);

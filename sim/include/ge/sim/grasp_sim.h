@@ -7,12 +7,14 @@
 #include "ge/core/grasp.h"
 #include "ge/core/gripper.h"
 #include "ge/core/task_spec.h"
+#include "ge/sim/verdict.h"
 
 namespace ge::sim {
 
 /// The physical figures of one episode and the contacts the verdict's epsilon needs.
 struct EpisodeOutcome {
-  EpisodeRecord record;           // epsilon left 0: the metrics module computes it
+  EpisodeRecord record;           // the verdict on `figures`; epsilon left 0: metrics computes it
+  EpisodeFigures figures;         // what the episode observed, epsilon unknown
   std::vector<Contact> contacts;  // final jaw-object contacts, object frame, <= 4 per jaw
   Eigen::Isometry3d X_WO_end{Eigen::Isometry3d::Identity()};  // the part's final pose
   std::string note;          // what ended the episode early, with its figures

@@ -1,0 +1,135 @@
+#include "bullet_shapes.h"
+
+#include "ge/core/gripper.h"
+
+namespace ge::sim::internal {
+
+btVector3 ToBt(const Eigen::Vector3d& v) {
+  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
+}
+Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform ToBt(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  return btTransform(
+      btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+      ToBt(X.translation()));
+}
+
+Eigen::Isometry3d FromBt(const btTransform& T) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& R = T.getBasis();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) X.linear()(i, j) = R[i][j];
+  }
+  X.translation() = FromBt(T.getOrigin());
+  return X;
+}
+
+std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) {
+  auto shape = std::make_unique<btBoxShape>(ToBt(half));
+  shape->setMargin(margin);
+  return shape;
+}
+
+std::unique_ptr<btCompoundShape> MakeCompound(
+    const std::vector<std::vector<Eigen::Vector3d>>& hulls, const SimParams& p,
+    std::vector<std::unique_ptr<btCollisionShape>>* owned) {
+  const double margin = p.collision_margin;
+  auto compound =
+      std::make_unique<FixedThresholdCompound>(p.contact_threshold, static_cast<int>(hulls.size()));
+  for (const std::vector<Eigen::Vector3d>& hull : hulls) {
+    auto shape = std::make_unique<btConvexHullShape>();
+    for (const Eigen::Vector3d& p : hull) shape->addPoint(ToBt(p), false);
+    // The margin first: the cached bounds include the margin of the moment, and with
+    // Bullet's 4 cm default every piece's bounds were 4 cm too wide (two neighbouring Dolts
+    // then tested nearly all of their 115 x 115 piece pairs every step).
+    shape->setMargin(margin);
+    shape->recalcLocalAabb();
+    // Polyhedral features give whole contact patches instead of single points.
+    shape->initializePolyhedralFeatures();
+    btTransform identity;
+    identity.setIdentity();
+    compound->addChildShape(identity, shape.get());
+    owned->push_back(std::move(shape));
+  }
+  compound->setMargin(margin);
+  return compound;
+}
+
+WorkspaceShapes::WorkspaceShapes(const SimModel::Data& m) {
+  object_ = MakeCompound(m.object.hulls_P, m.params, &owned_);
+  for (const BodySpec& n : m.neighbours) {
+    neighbours_.push_back(MakeCompound(n.hulls_P, m.params, &owned_));
+  }
+  if (m.gripper.HasBoxJaws()) {
+    // A hull of the box's corners, not a btBoxShape: with polyhedral features on both,
+    // Bullet's box-versus-hull clipping missed contacts until jaws sank 5 mm into parts.
+    // The hull's margin lies outside its points, so the corners come in by the margin.
+    jaw_ = AddBoxHull(0.5 * m.jaw_box_size, m.params);
+  } else {
+    auto compound = MakeCompound(m.jaw_hulls_C, m.params, &owned_);
+    jaw_ = compound.get();
+    owned_.push_back(std::move(compound));
+  }
+  // The base is a compound so that its body frame can be the gripper frame G itself.
+  base_ = std::make_unique<FixedThresholdCompound>(m.params.contact_threshold);
+  base_->addChildShape(ToBt(X_GBase(m.gripper)), AddBoxHull(0.5 * BaseSize(m.gripper), m.params));
+  AddEnvironment(m);
+}
+
+btCollisionShape* WorkspaceShapes::AddBoxHull(const Eigen::Vector3d& half, const SimParams& p) {
+  const Eigen::Vector3d h = half - Eigen::Vector3d::Constant(p.collision_margin);
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i) {
+    corners.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
+                         (i & 4) ? h.z() : -h.z());
+  }
+  std::unique_ptr<btCompoundShape> shape = MakeCompound({corners}, p, &owned_);
+  btCollisionShape* out = shape.get();
+  owned_.push_back(std::move(shape));
+  return out;
+}
+
+void WorkspaceShapes::AddStatic(std::unique_ptr<btCollisionShape> shape, const btTransform& X_W) {
+  statics_.push_back({shape.get(), X_W});
+  owned_.push_back(std::move(shape));
+}
+
+void WorkspaceShapes::AddEnvironment(const SimModel::Data& m) {
+  const double margin = m.params.collision_margin;
+  for (const Plane& plane : m.environment.planes) {
+    AddStatic(std::make_unique<btStaticPlaneShape>(ToBt(plane.normal), plane.offset),
+              btTransform::getIdentity());
+  }
+  for (const Box& box : m.environment.boxes) {
+    AddStatic(MakeBox(0.5 * box.size, margin), ToBt(box.X_WB));
+  }
+  for (const StaticMesh& mesh : m.environment.meshes) {
+    // Bullet keeps pointers into the index and vertex arrays of the interface.
+    auto triangles = std::make_unique<btTriangleMesh>();
+    for (const Eigen::Vector3i& f : mesh.mesh.triangles) {
+      triangles->addTriangle(ToBt(mesh.mesh.vertices[f[0]]), ToBt(mesh.mesh.vertices[f[1]]),
+                             ToBt(mesh.mesh.vertices[f[2]]));
+    }
+    auto shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
+    shape->setMargin(margin);
+    AddStatic(std::move(shape), ToBt(mesh.X_WM));
+    triangle_meshes_.push_back(std::move(triangles));
+  }
+  if (m.map_boxes.empty()) return;
+  // One static body of boxes: its compound's tree pairs a body with the boxes near it
+  // only. A fixed threshold: Bullet's own scales with a shape's extent and a pair takes the
+  // smaller of its two, so a small map would shrink every contact's threshold.
+  auto map = std::make_unique<FixedThresholdCompound>(m.params.contact_threshold,
+                                                      static_cast<int>(m.map_boxes.size()));
+  for (const Eigen::AlignedBox3d& box : m.map_boxes) {
+    auto child = MakeBox(0.5 * box.sizes(), margin);
+    map->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(box.center())), child.get());
+    owned_.push_back(std::move(child));
+  }
+  map->setMargin(margin);
+  AddStatic(std::move(map), btTransform::getIdentity());
+}
+
+}  // namespace ge::sim::internal

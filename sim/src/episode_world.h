@@ -1,0 +1,85 @@
+#pragma once
+
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bullet_shapes.h"
+#include "model_data.h"
+
+namespace ge::sim::internal {
+
+class JawCoupling;
+
+// One episode's Bullet world (MuJoCo's mjData): the static environment, the part, its
+// neighbours and the gripper (a kinematic base in frame G, two jaws on sliders along its y
+// axis, coupled). Built afresh for every episode from the workspace's shapes.
+struct EpisodeWorld {
+  // The gripper starts open by `opening` (m) at X_WGpre.
+  EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shapes,
+               const Eigen::Isometry3d& X_WGpre, double opening);
+  ~EpisodeWorld();
+  EpisodeWorld(const EpisodeWorld&) = delete;
+  EpisodeWorld& operator=(const EpisodeWorld&) = delete;
+
+  // One time step of `dt` (s): the base at X_WG, both jaw motors at `jaw_speed` (m/s,
+  // outwards); the coupling keeps the jaws together.
+  void Step(const Eigen::Isometry3d& X_WG, double jaw_speed, double dt);
+  // The sum of the jaws' half openings (m).
+  double JawTravel() const;
+  // The part's principal frame P in the world.
+  Eigen::Isometry3d X_WP() const;
+
+  // Calls visit(point, a_is_body0) for every point closer than touch_distance between a, b.
+  template <typename Visit>
+  void ForEachTouch(const btCollisionObject* a, const btCollisionObject* b, Visit&& visit) const;
+  bool Touches(const btCollisionObject* a, const btCollisionObject* b) const;
+  bool IsGripper(const btCollisionObject* o) const;
+  bool IsFixed(const btCollisionObject* o) const;
+  bool IsNeighbour(const btCollisionObject* o) const;
+  // "the part", "jaw 1", "neighbour 2", "a fixed obstacle", ... for the note.
+  std::string Name(const btCollisionObject* o) const;
+
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::vector<std::unique_ptr<btDefaultMotionState>> states;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<std::unique_ptr<btSliderConstraint>> sliders;
+  std::unique_ptr<JawCoupling> coupling;
+  std::vector<const btCollisionObject*> fixed;  // static environment
+  btRigidBody* object{nullptr};
+  std::vector<btRigidBody*> neighbours;
+  std::vector<Eigen::Isometry3d> X_WN0;  // the neighbours' principal frames at the start
+  btRigidBody* base{nullptr};
+  btRigidBody* jaws[2]{nullptr, nullptr};
+  std::vector<const btRigidBody*> free_bodies;  // the part, the jaws, the neighbours
+  double touch_distance{0};                     // m
+
+ private:
+  btRigidBody* Add(btCollisionShape* shape, const btTransform& X, double mass,
+                   const btVector3& inertia, double friction);
+  void AddGripper(const SimModel::Data& m, const WorkspaceShapes& shapes,
+                  const Eigen::Isometry3d& X_WGpre, double opening);
+};
+
+template <typename Visit>
+void EpisodeWorld::ForEachTouch(const btCollisionObject* a, const btCollisionObject* b,
+                                Visit&& visit) const {
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
+    const bool a_first = m->getBody0() == a && m->getBody1() == b;
+    if (!a_first && !(m->getBody0() == b && m->getBody1() == a)) continue;
+    for (int k = 0; k < m->getNumContacts(); ++k) {
+      const btManifoldPoint& c = m->getContactPoint(k);
+      if (c.getDistance() < touch_distance) visit(c, a_first);
+    }
+  }
+}
+
+}  // namespace ge::sim::internal

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "ge/core/gripper.h"
+#include "ge/core/task_spec.h"
+#include "ge/sim/grasp_sim.h"
+
+namespace ge::sim {
+namespace internal {
+
+// A rigid body as Bullet wants it: convex hulls in the principal frame P at the com.
+struct BodySpec {
+  std::vector<std::vector<Eigen::Vector3d>> hulls_P;
+  Eigen::Isometry3d X_OP{Eigen::Isometry3d::Identity()};
+  double mass{0};
+  Eigen::Vector3d inertia_P{Eigen::Vector3d::Zero()};
+  double friction{0};
+};
+
+}  // namespace internal
+
+struct SimModel::Data {
+  SimParams params;
+  double clearance{0};
+  GripperDesign gripper;
+  Thresholds thresholds;
+  Environment environment;
+  internal::BodySpec object;
+  Eigen::Isometry3d X_WO;
+  std::vector<internal::BodySpec> neighbours;
+  std::vector<Eigen::Isometry3d> X_WN;
+  std::vector<Eigen::AlignedBox3d> map_boxes;  // the occupancy map's voxels, merged, W frame
+  // The jaw body: a box, or convex hulls, in its frame C at the jaw's com.
+  Eigen::Vector3d jaw_box_size{Eigen::Vector3d::Zero()};
+  std::vector<std::vector<Eigen::Vector3d>> jaw_hulls_C;
+  Eigen::Isometry3d X_JC{Eigen::Isometry3d::Identity()};
+  std::string object_report;
+  std::string map_report;
+};
+
+}  // namespace ge::sim
