@@ -174,7 +174,7 @@ int main() {
   auto run = [&](const ge::TaskSpec& task) {
     Stage stage;
     const auto start = std::chrono::steady_clock::now();
-    const ge::sim::SimModel model(task, Flat(), ge::SimParams{}, 0.01, "");
+    const ge::sim::SimModel model(task, Flat(), "");
     ge::sim::SimWorkspace ws(model);
     stage.setup_ms =
         1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

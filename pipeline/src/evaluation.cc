@@ -56,8 +56,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   e.seconds = e.databases.seconds;
 
   const internal::Stopwatch clock;
-  const sim::SimModel model(task, gripper, task.simulation, task.sampling.clearance,
-                            options.cache_dir);
+  const sim::SimModel model(task, gripper, options.cache_dir);
   e.object_geometry = model.ObjectGeometryReport();
   e.map_geometry = model.MapGeometryReport();
   const std::vector<GraspRecord>& targets = e.databases.filtered_targets;

@@ -45,14 +45,14 @@ BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& part
 
 }  // namespace
 
-SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const SimParams& params,
-                   double clearance, const std::string& cache_dir)
+SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std::string& cache_dir)
     : data_(std::make_unique<Data>()) {
+  const SimParams& params = task.simulation;
   params.ValidateOrThrow();
   gCalculateCombinedFrictionCallback = &GeometricMeanFriction;
   Data& d = *data_;
   d.params = params;
-  d.clearance = clearance;
+  d.clearance = task.sampling.clearance;
   d.gripper = gripper;
   d.thresholds = task.thresholds;
   d.environment = task.environment;

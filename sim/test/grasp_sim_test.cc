@@ -71,7 +71,7 @@ GraspRecord TopGrasp() {
 }
 
 EpisodeOutcome Simulate(const TaskSpec& task, const GripperDesign& g) {
-  const SimModel model(task, g, SimParams{}, 0.01, "");
+  const SimModel model(task, g, "");
   SimWorkspace ws(model);
   return ws.Run(TopGrasp());
 }
@@ -105,7 +105,7 @@ std::vector<Eigen::Isometry3d> TurningApproach(const Eigen::Isometry3d& X_WG) {
 
 TEST(GraspSimTest, FollowsAGivenApproachPathAndStillLiftsTheBox) {
   const TaskSpec task = TableTask(0.5);
-  const SimModel model(task, Flat(0.5, 50), SimParams{}, 0.01, "");
+  const SimModel model(task, Flat(0.5, 50), "");
   SimWorkspace ws(model);
   const Eigen::Isometry3d X_WG = task.X_WO * TopGrasp().X_OG;
   const EpisodeOutcome turning = ws.Run(TopGrasp(), TurningApproach(X_WG));
@@ -136,7 +136,7 @@ TEST(GraspSimTest, JawsDrivenIntoAMapTableHitAFixedObstacle) {
   GraspRecord low = TopGrasp();
   low.X_OG.translation().z() = 0.01;  // the fingertips 10 mm below the table top
   for (const TaskSpec& task : {TableTask(0.5), MapTableTask()}) {
-    const SimModel model(task, Flat(0.5, 50), SimParams{}, 0.01, "");
+    const SimModel model(task, Flat(0.5, 50), "");
     SimWorkspace ws(model);
     const EpisodeOutcome out = ws.Run(low);
     EXPECT_EQ(out.record.reason, FailureReason::kFixedCollision) << out.note;
@@ -192,7 +192,7 @@ TEST(GraspSimTest, EpsilonFromSimulatedContactsMatchesTheAnalyticPatch) {
 
 TEST(GraspSimTest, SameGraspSameOutcomeWhateverRanBefore) {
   const TaskSpec task = TableTask(0.5);
-  const SimModel model(task, Flat(0.5, 50), SimParams{}, 0.01, "");
+  const SimModel model(task, Flat(0.5, 50), "");
   SimWorkspace fresh(model), used(model);
   GraspRecord other = TopGrasp();
   other.X_OG.translation().z() = 0.05;

@@ -26,9 +26,9 @@ struct EpisodeOutcome {
 /// and neighbours, the gripper's shapes and the settings. Built once, shared by threads.
 class SimModel {
  public:
-  /// `cache_dir` keeps convex decompositions between runs ("" for none).
-  SimModel(const TaskSpec& task, const GripperDesign& gripper, const SimParams& params,
-           double clearance, const std::string& cache_dir);
+  /// The settings are the task's simulation and its sampling clearance; `cache_dir` keeps
+  /// convex decompositions between runs ("" for none).
+  SimModel(const TaskSpec& task, const GripperDesign& gripper, const std::string& cache_dir);
   ~SimModel();
 
   /// How the part's collision geometry was built, for the report.
