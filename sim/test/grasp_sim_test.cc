@@ -81,6 +81,11 @@ TEST(GraspSimTest, FlatJawsLiftABoxFromTheTable) {
   EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << ToString(out.record.reason);
   EXPECT_LT(out.record.slip, 0.01);
   EXPECT_EQ(out.record.grasp_id, 7);
+  // The record is the verdict on the stored figures; epsilon is left to metrics.
+  EXPECT_TRUE(out.figures.held);
+  EXPECT_FALSE(out.figures.missed || out.figures.out_of_time || out.figures.unstable);
+  EXPECT_EQ(out.figures.slip, out.record.slip);
+  EXPECT_FALSE(out.figures.epsilon.has_value());
   EXPECT_NEAR(out.X_WO_end.translation().z(), SimParams{}.lift_height, 0.01);
   EXPECT_GE(out.contacts.size(), 4u);
   EXPECT_LE(out.contacts.size(), 8u);  // at most four per jaw
@@ -140,6 +145,9 @@ TEST(GraspSimTest, JawsDrivenIntoAMapTableHitAFixedObstacle) {
     SimWorkspace ws(model);
     const EpisodeOutcome out = ws.Run(low);
     EXPECT_EQ(out.record.reason, FailureReason::kFixedCollision) << out.note;
+    EXPECT_TRUE(out.figures.hit_fixed);
+    EXPECT_FALSE(out.figures.held);  // stopped before the hold
+    EXPECT_NE(out.note.find("touches a fixed obstacle"), std::string::npos) << out.note;
   }
 }
 
