@@ -5,6 +5,7 @@ add_library(ge_core
   src/random.cc
   src/reference.cc
   src/parallel.cc
+  src/polygon.cc
   src/jaw_mesh.cc
   src/gripper.cc
   src/mesh.cc
@@ -26,6 +27,7 @@ ge_add_test(ge_core_test
   test/random_test.cc
   test/reference_test.cc
   test/parallel_test.cc
+  test/polygon_test.cc
   test/jaw_mesh_test.cc
   test/mesh_test.cc
   test/mesh_io_test.cc
@@ -35,5 +37,6 @@ ge_add_test(ge_core_test
   test/task_spec_test.cc
   test/study_spec_test.cc)
 if(GE_BUILD_TESTS)
+  target_include_directories(ge_core_test PRIVATE src)
   target_link_libraries(ge_core_test PRIVATE ge::core)
 endif()
