@@ -1,4 +1,5 @@
-add_library(ge_sim src/grasp_sim.cc src/convex_decomposition.cc src/voxel_boxes.cc)
+add_library(ge_sim src/grasp_sim.cc src/convex_decomposition.cc src/hull_math.cc
+  src/hacd_clusters.cc src/voxel_boxes.cc)
 add_library(ge::sim ALIAS ge_sim)
 target_include_directories(ge_sim PUBLIC include PRIVATE src)
 target_link_libraries(ge_sim PUBLIC ge::core PRIVATE ge_bullet Threads::Threads)

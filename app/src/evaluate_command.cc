@@ -3,10 +3,10 @@
 #include <sstream>
 
 #include "commands.h"
+#include "ge/core/content_cache.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/reference.h"
 #include "ge/pipeline/evaluation.h"
-#include "ge/sim/convex_decomposition.h"
 #include "ge/store/store.h"
 #include "output.h"
 #include "run_options.h"
@@ -168,7 +168,7 @@ void RunEvaluate(const EvaluateOptions& options) {
   pipeline::EvaluationOptions eval;
   eval.seed = seed;
   eval.threads = options.Threads();
-  eval.cache_dir = sim::DefaultCacheDir();
+  eval.cache_dir = DefaultCacheDir();
   nlohmann::ordered_json settings = SamplingSettingsJson(options, task, seed);
   settings["threads"] = eval.threads;
   settings["approach"] = task.planning.enabled ? "planned" : "straight";

@@ -1,9 +1,9 @@
 #include "run_options.h"
 
+#include "ge/core/content_cache.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/parallel.h"
 #include "ge/scene_capture/scene_capture.h"
-#include "ge/sim/convex_decomposition.h"
 
 namespace ge::app {
 
@@ -36,7 +36,7 @@ TaskSpec RunOptions::LoadTask() const {
   return t;
 }
 
-void ResolveTaskMap(TaskSpec* task) { scene::ResolveMap(task, sim::DefaultCacheDir()); }
+void ResolveTaskMap(TaskSpec* task) { scene::ResolveMap(task, DefaultCacheDir()); }
 
 nlohmann::ordered_json MapJson(const OccupancyMap& map) {
   if (map.empty()) return nullptr;

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "commands.h"
+#include "ge/core/content_cache.h"
 #include "ge/core/error.h"
 #include "ge/core/parallel.h"
-#include "ge/sim/convex_decomposition.h"
 #include "progress.h"
 #include "run_options.h"
 #include "study.h"
@@ -80,7 +80,7 @@ void RunStudyCommand(const StudyOptions& options) {
   run.threads = options.threads > 0 ? options.threads : HardwareThreads();
   run.shard = shard;
   run.stop = &g_stop;
-  run.cache_dir = sim::DefaultCacheDir();
+  run.cache_dir = DefaultCacheDir();
   StudyRunOutcome outcome;
   {
     ProgressDisplay progress(ProgressDisplay::ModeFor(stderr, options.quiet), stderr);

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -207,6 +207,7 @@ int TotalVertices(const ConvexDecomposition& d) {
 
 TEST(DecompositionParamsTest, DefaultsValidate) {
   EXPECT_NO_THROW(DecompositionParams{}.ValidateOrThrow());
+  EXPECT_TRUE(DecompositionParams{}.IsValid());
 }
 
 TEST(DecompositionParamsTest, RejectsNonPositiveConcavity) {
@@ -217,6 +218,11 @@ TEST(DecompositionParamsTest, RejectsNonPositiveConcavity) {
   params.concavity = 0;
   EXPECT_THAT([&] { params.ValidateOrThrow(); },
               ThrowsMessage<InputError>(HasSubstr("concavity (0) must be positive")));
+  EXPECT_FALSE(params.IsValid());
+  params.concavity = std::numeric_limits<double>::infinity();
+  EXPECT_THAT([&] { params.ValidateOrThrow(); },
+              ThrowsMessage<InputError>(HasSubstr("concavity (inf) must be positive and finite")));
+  EXPECT_FALSE(params.IsValid());
 }
 
 TEST(DecompositionParamsTest, RejectsTooFewHullVertices) {
@@ -224,6 +230,9 @@ TEST(DecompositionParamsTest, RejectsTooFewHullVertices) {
   params.max_hull_vertices = 3;
   EXPECT_THAT([&] { params.ValidateOrThrow(); },
               ThrowsMessage<InputError>(HasSubstr("max_hull_vertices (3) must be at least 4")));
+  EXPECT_FALSE(params.IsValid());
+  params.max_hull_vertices = 4;
+  EXPECT_TRUE(params.IsValid());
 }
 
 TEST(DecompositionParamsTest, RejectsZeroMinClusters) {
@@ -231,13 +240,14 @@ TEST(DecompositionParamsTest, RejectsZeroMinClusters) {
   params.min_clusters = 0;
   EXPECT_THAT([&] { params.ValidateOrThrow(); },
               ThrowsMessage<InputError>(HasSubstr("min_clusters (0) must be at least 1")));
+  EXPECT_FALSE(params.IsValid());
 }
 
-TEST(DecomposeConvexTest, RejectsInvalidParams) {
+TEST(DecomposeConvexDeathTest, DemandsValidParams) {
   DecompositionParams params;
   params.max_hull_vertices = 2;
-  EXPECT_THAT([&] { DecomposeConvex(MakeBoxMesh(Eigen::Vector3d::Ones()), params, ""); },
-              ThrowsMessage<InputError>(HasSubstr("max_hull_vertices (2)")));
+  EXPECT_DEATH(DecomposeConvex(MakeBoxMesh(Eigen::Vector3d::Ones()), params, ""),
+               "internal invariant failed: params.IsValid\\(\\)");
 }
 
 TEST(DecomposeConvexTest, BoxIsOneHullOfItsCorners) {
@@ -479,52 +489,6 @@ TEST(DecomposeConvexTest, UnwritableCacheDirThrows) {
   std::ofstream(blocker) << "not a folder";
   EXPECT_THAT([&] { DecomposeConvex(MakeBoxMesh(Eigen::Vector3d::Ones()), {}, blocker); },
               ThrowsMessage<InputError>(HasSubstr("cache_dir (" + blocker + ")")));
-}
-
-/// Sets an environment variable for one scope, restoring the old value afterwards.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    const char* old = std::getenv(name);
-    had_ = old != nullptr;
-    if (had_) old_ = old;
-    if (value == nullptr) {
-      unsetenv(name);
-    } else {
-      setenv(name, value, 1);
-    }
-  }
-  ~ScopedEnv() {
-    if (had_) {
-      setenv(name_, old_.c_str(), 1);
-    } else {
-      unsetenv(name_);
-    }
-  }
-
- private:
-  const char* name_;
-  bool had_{false};
-  std::string old_;
-};
-
-TEST(DefaultCacheDirTest, FollowsTheEnvironmentInOrder) {
-  ScopedEnv ge("GE_CACHE_DIR", "/somewhere/ge");
-  ScopedEnv xdg("XDG_CACHE_HOME", "/xdg");
-  ScopedEnv home("HOME", "/home/user");
-  EXPECT_EQ(DefaultCacheDir(), "/somewhere/ge");
-  {
-    ScopedEnv no_ge("GE_CACHE_DIR", nullptr);
-    EXPECT_EQ(DefaultCacheDir(), "/xdg/gripper-eval");
-    {
-      ScopedEnv relative_xdg("XDG_CACHE_HOME", "relative");  // the XDG spec ignores these
-      EXPECT_EQ(DefaultCacheDir(), "/home/user/.cache/gripper-eval");
-    }
-    ScopedEnv no_xdg("XDG_CACHE_HOME", nullptr);
-    EXPECT_EQ(DefaultCacheDir(), "/home/user/.cache/gripper-eval");
-    ScopedEnv no_home("HOME", nullptr);
-    EXPECT_EQ(DefaultCacheDir(), (fs::temp_directory_path() / "gripper-eval-cache").string());
-  }
 }
 
 }  // namespace

@@ -27,6 +27,8 @@ struct DecompositionParams {
   int max_hull_vertices{64};
   /// HACD stops merging clusters at this many parts even when they are convex enough (>= 1).
   int min_clusters{1};
+  /// Whether ValidateOrThrow would pass.
+  bool IsValid() const;
   /// Throws InputError naming the field and its value.
   void ValidateOrThrow() const;
 };
@@ -44,21 +46,18 @@ struct ConvexDecomposition {
 /// 0.1 %) gets one hull without running HACD. If HACD fails or returns nothing, the result
 /// is the single hull of all vertices, with method "single-hull (hacd failed)".
 ///
-/// Results are cached on disk under cache_dir (created if missing; empty string = no cache)
-/// in a file named by a 64-bit hash of the mesh's exact vertex/triangle data plus the
-/// params, written atomically (temp + rename) so concurrent processes are safe; a corrupt or
-/// truncated cache file is ignored and rewritten. Throws InputError when cache_dir cannot be
-/// created or written. Deterministic: same mesh + params give identical hulls.
+/// Results are cached under cache_dir ("" = no cache) as decomposition-<key>.bin, the key a
+/// 64-bit hash of the mesh's exact vertex/triangle data plus the params, with ContentCache's
+/// policy (ge/core/content_cache.h): concurrent processes are safe, a corrupt or truncated
+/// entry is ignored and rewritten, and a cache_dir that cannot be created or written throws
+/// InputError. Deterministic: same mesh + params give identical hulls.
 ///
 /// Cost: HACD is superlinear in the triangle count and sensitive to long thin triangles
 /// (684-triangle rotor cap ~10 s, 1000-triangle open part ~0.4 s); a cached call is ~0.1 ms.
 /// HACD keeps global state, so calls from several threads run its part one at a time. The
-/// mesh must be non-empty with valid indices (GE_DEMAND); params are validated (InputError).
+/// mesh must be non-empty with valid indices and the params valid (GE_DEMAND): they come
+/// from code, not from a user's file.
 ConvexDecomposition DecomposeConvex(const TriangleMesh& mesh, const DecompositionParams& params,
                                     const std::string& cache_dir);
-
-/// The default cache folder: $GE_CACHE_DIR, else $XDG_CACHE_HOME/gripper-eval (if absolute),
-/// else $HOME/.cache/gripper-eval, else gripper-eval-cache under the system temp dir.
-std::string DefaultCacheDir();
 
 }  // namespace ge::sim
