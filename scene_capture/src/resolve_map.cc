@@ -1,18 +1,15 @@
-#include <cinttypes>
-#include <cstdio>
-#include <filesystem>
+#include <cstdint>
 #include <fstream>
 #include <optional>
 #include <string>
 
+#include "ge/core/content_cache.h"
 #include "ge/core/error.h"
 #include "ge/core/hash.h"
 #include "ge/scene_capture/scene_capture.h"
 
 namespace ge::scene {
 namespace {
-
-namespace fs = std::filesystem;
 
 // Bump when Capture's output changes for the same input, so that old cached maps go stale.
 constexpr char kCacheVersion[] = "ge.scene_capture.map.v1";
@@ -78,12 +75,6 @@ std::uint64_t CaptureDigest(const CaptureSettings& s, const std::vector<PlacedMe
   return hash.value();
 }
 
-std::string Hex(std::uint64_t value) {
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016" PRIx64, value);
-  return text;
-}
-
 }  // namespace
 
 std::vector<PlacedMesh> TaskParts(const TaskSpec& task) {
@@ -106,32 +97,15 @@ void ResolveMap(TaskSpec* task, const std::string& cache_dir) {
   const std::string source = settings.cloud.empty() ? settings.depth : settings.cloud;
   if (source.empty()) throw InputError("capture: names neither a cloud nor a depth image");
 
-  // A cached map that cannot be read is captured again, and a cache that cannot be written
-  // only costs the next run a capture: neither fails this one.
+  // Entries are maps/<digest>.bt, OctoMap files any tool opens; the digest reads the scan's
+  // bytes, so it is only made for a cache.
+  const ContentCache cache(cache_dir, {"maps", "", ".bt"});
+  const std::uint64_t key = cache.enabled() ? CaptureDigest(settings, parts) : 0;
   std::optional<SceneMap> map;
-  std::string cached;
-  if (!cache_dir.empty()) {
-    cached =
-        (fs::path(cache_dir) / "maps" / (Hex(CaptureDigest(settings, parts)) + ".bt")).string();
-    std::error_code ec;
-    if (fs::exists(cached, ec)) {
-      try {
-        map = SceneMap::Load(cached);
-      } catch (const InputError&) {
-        map.reset();
-      }
-    }
-  }
+  cache.ReadFile(key, [&map](const std::string& path) { map = SceneMap::Load(path); });
   if (!map) {
     map = Capture(ReadScan(settings), settings, parts, nullptr);
-    if (!cached.empty()) {
-      std::error_code ec;
-      fs::create_directories(fs::path(cached).parent_path(), ec);
-      try {
-        map->Save(cached);
-      } catch (const InputError&) {
-      }
-    }
+    cache.WriteFile(key, [&map](const std::string& path) { map->Save(path); });
   }
   env.map = map->Occupied(source);
 }

@@ -1,3 +1,4 @@
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -6,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "ge/core/error.h"
 #include "ge/core/object_model.h"
 #include "ge/scene_capture/scene_capture.h"
 #include "test_scenes.h"
@@ -121,6 +123,16 @@ TEST(ResolveMapTest, TheCacheIsKeyedOnInputs) {
   ResolveMap(&moved, cache);
   EXPECT_EQ(FilesUnder(cache).size(), 3u);
   EXPECT_DOUBLE_EQ(finer.environment.map.resolution, 0.004);
+}
+
+TEST(ResolveMapTest, ACacheFolderThatCannotBeMadeThrowsNamingIt) {
+  const std::string dir = testing::FreshDir("resolve_blocked");
+  const std::string blocker = dir + "/cache";
+  std::ofstream(blocker) << "not a folder";
+  TaskSpec task = ScanTask(dir);
+  EXPECT_THAT([&] { ResolveMap(&task, blocker); },
+              ::testing::ThrowsMessage<InputError>(
+                  ::testing::HasSubstr("cache_dir (" + blocker + "/maps) could not be created")));
 }
 
 TEST(ResolveMapTest, NoCacheAndNothingToResolve) {

@@ -92,8 +92,11 @@ SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
 std::vector<PlacedMesh> TaskParts(const TaskSpec& task);
 
 /// Fills task->environment.map from its `octomap` file, or from its `capture` settings:
-/// captured once and cached in `cache_dir` ("" for no cache) under a digest of the scan's
-/// bytes, the settings and the parts. Does nothing for a task without either.
+/// captured once and cached in `cache_dir` ("" for no cache) as maps/<digest>.bt, the digest
+/// of the scan's bytes, the settings and the parts. Does nothing for a task without either.
+/// The cache follows ContentCache's policy (ge/core/content_cache.h): a cached map that
+/// cannot be read is captured again and rewritten, and a cache folder that cannot be created
+/// or written throws InputError naming it.
 void ResolveMap(TaskSpec* task, const std::string& cache_dir);
 
 }  // namespace ge::scene
