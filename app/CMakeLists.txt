@@ -7,6 +7,7 @@ add_library(ge_app STATIC
   src/study.cc
   src/study_report.cc
   src/progress.cc
+  src/chart.cc
   src/plots.cc
   src/run_options.cc
   src/output.cc)
