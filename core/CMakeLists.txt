@@ -14,6 +14,8 @@ add_library(ge_core
   src/object_model.cc
   src/gripper_file.cc
   src/occupancy_map.cc
+  src/params.cc
+  src/task_params.cc
   src/task_spec.cc
   src/study_spec.cc)
 add_library(ge::core ALIAS ge_core)
@@ -32,6 +34,7 @@ ge_add_test(ge_core_test
   test/mass_properties_test.cc
   test/object_model_test.cc
   test/gripper_file_test.cc
+  test/params_test.cc
   test/task_spec_test.cc
   test/study_spec_test.cc)
 if(GE_BUILD_TESTS)

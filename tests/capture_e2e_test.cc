@@ -75,8 +75,8 @@ TEST_F(CaptureBadInput, ResolutionNotPositive) {
                                                         "resolution: 0}\n");
   const testing::RunResult r = RunTool("capture --task " + task + " --out " + out_);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("task0.yaml:3:"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("capture.resolution (0.000000) must be positive"), std::string::npos)
+  EXPECT_NE(r.output.find("task0.yaml:3:40: environment.capture.resolution (0) must be positive"),
+            std::string::npos)
       << r.output;
   EXPECT_FALSE(std::filesystem::exists(out_));
 }

@@ -1,5 +1,6 @@
 #include "ge/core/gripper_file.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include "ge/core/jaw_mesh.h"
@@ -10,17 +11,99 @@ namespace ge {
 namespace {
 
 using internal::MapReader;
+using internal::ReadParams;
+using internal::ReadParamsMap;
 
-void ReadChamfer(MapReader& jaw_in, JawParams* jaw) {
-  std::optional<MapReader> maybe = jaw_in.MaybeMap("chamfer");
-  if (!maybe) return;
-  MapReader& in = *maybe;
-  jaw->chamfer_depth = in.Length("depth", std::nullopt);
-  in.Require(jaw->chamfer_depth >= 0, "depth", "be zero or more");
-  jaw->chamfer_angle = in.Angle("angle", std::nullopt);
-  in.Require(jaw->chamfer_angle > 0 && jaw->chamfer_angle < M_PI / 2, "angle_deg",
-             "be between 0 and 90 degrees (exclusive)");
-  in.Finish();
+// The parametric jaw's box, and its chamfer (the `chamfer:` mapping's depth and angle).
+const ParamSpec<JawParams>& JawSpec() {
+  using P = JawParams;
+  static const ParamSpec<P> spec{
+      "jaw",
+      {Required(LengthField(
+           "length", &P::length, [](const P& p) { return p.length > 0; }, "be positive")),
+       Required(LengthField(
+           "width", &P::width, [](const P& p) { return p.width > 0; }, "be positive")),
+       Required(LengthField(
+           "depth", &P::depth, [](const P& p) { return p.depth > 0; }, "be positive"))}};
+  return spec;
+}
+
+const ParamSpec<JawParams>& ChamferSpec() {
+  using P = JawParams;
+  static const ParamSpec<P> spec{
+      "jaw.chamfer",
+      {Required(LengthField(
+           "depth", &P::chamfer_depth, [](const P& p) { return p.chamfer_depth >= 0; },
+           "be zero or more")),
+       Required(AngleField(
+           "angle", &P::chamfer_angle,
+           [](const P& p) { return p.chamfer_angle > 0 && p.chamfer_angle < M_PI / 2; },
+           "be between 0 and 90 degrees (exclusive)"))}};
+  return spec;
+}
+
+// A cutout's fields: those of every type, then those of a prismatic or a round one.
+const ParamSpec<JawCutout>& CutoutSpec() {
+  using P = JawCutout;
+  static const ParamSpec<P> spec{
+      "jaw.cutout",
+      {Required(LengthField(
+           "depth", &P::depth, [](const P& p) { return p.depth > 0; }, "be positive")),
+       Required(LengthField("position", &P::position, nullptr, ""))}};
+  return spec;
+}
+
+const ParamSpec<JawCutout>& PrismaticCutoutSpec() {
+  using P = JawCutout;
+  static const ParamSpec<P> spec{
+      "jaw.cutout",
+      {Required(AngleField(
+          "angle", &P::angle, [](const P& p) { return p.angle > 0 && p.angle < M_PI; },
+          "be between 0 and 180 degrees (exclusive)"))}};
+  return spec;
+}
+
+const ParamSpec<JawCutout>& RoundCutoutSpec() {
+  using P = JawCutout;
+  static const ParamSpec<P> spec{
+      "jaw.cutout",
+      {Required(LengthField(
+          "radius", &P::radius, [](const P& p) { return p.radius > 0; }, "be positive"))}};
+  return spec;
+}
+
+const ParamSpec<GripperDesign>& GripperSpec() {
+  using P = GripperDesign;
+  static const ParamSpec<P> spec{
+      "",
+      {LengthField(
+           "tcp_offset", &P::tcp_offset,
+           [](const P& g) { return g.tcp_offset >= 0 && g.tcp_offset < g.JawLength(); },
+           "be zero or more and less than the jaw length"),
+       Required(LengthField(
+           "max_opening", &P::max_opening, [](const P& g) { return g.max_opening > 0; },
+           "be positive")),
+       Required(NumberField(
+           "max_force", &P::max_force, [](const P& g) { return g.max_force > 0; },
+           "be positive (N)")),
+       NumberField(
+           "max_speed", &P::max_speed, [](const P& g) { return g.max_speed > 0; },
+           "be positive (m/s)"),
+       NumberField(
+           "friction", &P::friction, [](const P& g) { return g.friction >= 0; },
+           "be zero or more")}};
+  return spec;
+}
+
+const ParamSpec<GripperBase>& BaseSpec() {
+  using P = GripperBase;
+  static const ParamSpec<P> spec{
+      "base",
+      {LengthField(
+           "width", &P::width, [](const P& p) { return p.width > 0; }, "be positive"),
+       LengthField(
+           "height", &P::height, [](const P& p) { return p.height > 0; }, "be positive")}};
+  return spec;
 }
 
 void ReadCutout(MapReader& jaw_in, JawCutout* cut) {
@@ -29,17 +112,9 @@ void ReadCutout(MapReader& jaw_in, JawCutout* cut) {
   MapReader& in = *maybe;
   const std::string type = in.Choice("type", {"prismatic", "round"}, "prismatic");
   cut->type = type == "round" ? CutoutType::kRound : CutoutType::kPrismatic;
-  cut->depth = in.Length("depth", std::nullopt);
-  in.Require(cut->depth > 0, "depth", "be positive");
-  cut->position = in.Length("position", std::nullopt);
-  if (cut->type == CutoutType::kPrismatic) {
-    cut->angle = in.Angle("angle", std::nullopt);
-    in.Require(cut->angle > 0 && cut->angle < M_PI, "angle_deg",
-               "be between 0 and 180 degrees (exclusive)");
-  } else {
-    cut->radius = in.Length("radius", std::nullopt);
-    in.Require(cut->radius > 0, "radius", "be positive");
-  }
+  ReadParams(in, CutoutSpec(), cut);
+  ReadParams(in, cut->type == CutoutType::kPrismatic ? PrismaticCutoutSpec() : RoundCutoutSpec(),
+             cut);
   in.Finish();
 }
 
@@ -60,13 +135,8 @@ void ReadJaw(MapReader& gripper_in, GripperDesign* g) {
     return;
   }
   JawParams& jaw = g->jaw;
-  jaw.length = in.Length("length", std::nullopt);
-  in.Require(jaw.length > 0, "length", "be positive");
-  jaw.width = in.Length("width", std::nullopt);
-  in.Require(jaw.width > 0, "width", "be positive");
-  jaw.depth = in.Length("depth", std::nullopt);
-  in.Require(jaw.depth > 0, "depth", "be positive");
-  ReadChamfer(in, &jaw);
+  ReadParams(in, JawSpec(), &jaw);
+  ReadParamsMap(in, "chamfer", ChamferSpec(), &jaw);
   ReadCutout(in, &jaw.cutout);
   // Whatever the single values allow, the parts must still fit together.
   const std::string problem = JawParamsProblem(jaw);
@@ -84,24 +154,8 @@ GripperDesign LoadGripperFile(const std::string& path) {
   GripperDesign g;
   g.name = in.String("name", std::filesystem::path(path).stem().string());
   ReadJaw(in, &g);
-  g.tcp_offset = in.Length("tcp_offset", 0.02);
-  in.Require(g.tcp_offset >= 0 && g.tcp_offset < g.JawLength(), "tcp_offset",
-             "be zero or more and less than the jaw length");
-  g.max_opening = in.Length("max_opening", std::nullopt);
-  in.Require(g.max_opening > 0, "max_opening", "be positive");
-  g.max_force = in.Number("max_force", std::nullopt);
-  in.Require(g.max_force > 0, "max_force", "be positive (N)");
-  g.max_speed = in.Number("max_speed", 0.1);
-  in.Require(g.max_speed > 0, "max_speed", "be positive (m/s)");
-  g.friction = in.Number("friction", 0.4);
-  in.Require(g.friction >= 0, "friction", "be zero or more");
-  if (std::optional<MapReader> base = in.MaybeMap("base")) {
-    g.base.width = base->Length("width", g.base.width);
-    base->Require(g.base.width > 0, "width", "be positive");
-    g.base.height = base->Length("height", g.base.height);
-    base->Require(g.base.height > 0, "height", "be positive");
-    base->Finish();
-  }
+  ReadParams(in, GripperSpec(), &g);
+  ReadParamsMap(in, "base", BaseSpec(), &g.base);
   in.Finish();
   return g;
 }

@@ -34,25 +34,64 @@ ObjectModel MakeObjectModel(std::string name, TriangleMesh mesh, double mass, do
 namespace internal {
 namespace {
 
+// The cylinder of a part made in code (a box needs only BoxSizeSpec()).
+struct CylinderShape {
+  double radius{0};           // m
+  double height{0};           // m, base on z = 0
+  std::int64_t segments{32};  // around the axis
+};
+
+const ParamSpec<CylinderShape>& CylinderSpec() {
+  using P = CylinderShape;
+  static const ParamSpec<P> spec{
+      "",
+      {Required(LengthField(
+           "radius", &P::radius, [](const P& p) { return p.radius > 0; }, "be positive")),
+       Required(LengthField(
+           "height", &P::height, [](const P& p) { return p.height > 0; }, "be positive")),
+       IntegerField(
+           "segments", &P::segments,
+           [](const P& p) { return p.segments >= 3 && p.segments <= 1024; },
+           "be between 3 and 1024")}};
+  return spec;
+}
+
 // A part made in code: `shape: {type: cylinder, radius_mm, height_mm, segments}` (base on
 // z = 0) or `shape: {type: box, size_mm: [x, y, z]}` (centred).
 TriangleMesh ReadShape(MapReader& in) {
   if (in.Choice("type", {"cylinder", "box"}, "box") == "box") {
-    const Eigen::Vector3d size = in.LengthVector("size", std::nullopt);
-    in.Require((size.array() > 0).all(), in.Has("size") ? "size" : "size_mm",
-               "hold three positive lengths");
-    return MakeBoxMesh(size);
+    Box box;
+    ReadParams(in, BoxSizeSpec(), &box);
+    return MakeBoxMesh(box.size);
   }
-  const double radius = in.Length("radius", std::nullopt);
-  in.Require(radius > 0, "radius", "be positive");
-  const double height = in.Length("height", std::nullopt);
-  in.Require(height > 0, "height", "be positive");
-  const std::int64_t segments = in.Integer("segments", 32);
-  in.Require(segments >= 3 && segments <= 1024, "segments", "be between 3 and 1024");
-  return MakeCylinderMesh(radius, height, static_cast<int>(segments));
+  CylinderShape cylinder;
+  ReadParams(in, CylinderSpec(), &cylinder);
+  return MakeCylinderMesh(cylinder.radius, cylinder.height, static_cast<int>(cylinder.segments));
+}
+
+// The physical properties an object file gives besides its shape.
+const ParamSpec<ObjectModel>& ObjectSpec() {
+  using P = ObjectModel;
+  static const ParamSpec<P> spec{
+      "",
+      {NumberField(
+           "mass", &P::mass, [](const P& p) { return p.mass > 0; }, "be positive (kg)"),
+       NumberField(
+           "friction", &P::friction, [](const P& p) { return p.friction >= 0; },
+           "be zero or more")}};
+  return spec;
 }
 
 }  // namespace
+
+const ParamSpec<Box>& BoxSizeSpec() {
+  static const ParamSpec<Box> spec{
+      "",
+      {Required(LengthVectorField(
+          "size", &Box::size, [](const Box& b) { return (b.size.array() > 0).all(); },
+          "hold three positive lengths"))}};
+  return spec;
+}
 
 ObjectModel ReadObject(MapReader& in, const std::string& default_name) {
   const std::filesystem::path dir = std::filesystem::path(in.file()).parent_path();
@@ -71,10 +110,7 @@ ObjectModel ReadObject(MapReader& in, const std::string& default_name) {
     options.holes = in.Choice("holes", {"error", "cap"}, "error") == "cap" ? HolePolicy::kCap
                                                                            : HolePolicy::kError;
   }
-  object.mass = in.Number("mass", 1.0);
-  in.Require(object.mass > 0, "mass", "be positive (kg)");
-  object.friction = in.Number("friction", 0.4);
-  in.Require(object.friction >= 0, "friction", "be zero or more");
+  ReadParams(in, ObjectSpec(), &object);
   const bool has_com = in.Has("com");
   const bool has_inertia = in.Has("inertia");
   if (has_com != has_inertia) {

@@ -102,9 +102,14 @@ StudySpec LoadStudyFile(const std::string& path) {
   study.name = in.String("name", std::filesystem::path(path).stem().string());
   if (std::optional<MapReader> o = in.MaybeMap("overrides")) {
     if (o->Has("samples")) {
-      study.samples = o->Integer("samples", std::nullopt);
-      o->Require(*study.samples > 0 && *study.samples <= 10'000'000, "samples",
-                 "be between 1 and 10000000");
+      // It replaces each task's sampling.n, so it obeys that field's rule.
+      SamplerParams sampling;
+      sampling.num_samples = o->Integer("samples", std::nullopt);
+      if (const ParamField<SamplerParams>* bad =
+              FirstInvalidField(SamplerParams::Spec(), sampling)) {
+        o->Fail("samples", bad->info.must);
+      }
+      study.samples = sampling.num_samples;
     }
     o->Finish();
   }

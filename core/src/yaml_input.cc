@@ -144,9 +144,7 @@ std::string MapReader::Choice(const std::string& key, const std::vector<std::str
   for (const std::string& c : choices) {
     if (value == c) return value;
   }
-  std::string list;
-  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
-  Fail(key, "be one of: " + list);
+  Fail(key, ChoiceMust(choices));
 }
 
 double MapReader::Number(const std::string& key, const std::optional<double>& fallback) {
@@ -255,6 +253,76 @@ void MapReader::Finish() const {
     if (best) message += " (did you mean " + prefix_ + *best + "?)";
     ThrowInputError(LocationOf(file_, entry.first), message);
   }
+}
+
+namespace {
+
+template <typename T>
+std::optional<T> Fallback(const FieldInfo& info, const T& value) {
+  return info.required ? std::nullopt : std::optional<T>(value);
+}
+
+}  // namespace
+
+void ReadField(MapReader& in, const FieldInfo& info, double* value) {
+  switch (info.kind) {
+    case FieldKind::kLength:
+      *value = in.Length(info.key, Fallback(info, *value));
+      return;
+    case FieldKind::kAngle:
+      *value = in.Angle(info.key, Fallback(info, *value));
+      return;
+    default:
+      GE_DEMAND(info.kind == FieldKind::kNumber);
+      *value = in.Number(info.key, Fallback(info, *value));
+  }
+}
+
+void ReadField(MapReader& in, const FieldInfo& info, int* value) {
+  GE_DEMAND(info.kind == FieldKind::kInteger);
+  *value = static_cast<int>(in.Integer(info.key, Fallback<std::int64_t>(info, *value)));
+}
+
+void ReadField(MapReader& in, const FieldInfo& info, std::int64_t* value) {
+  GE_DEMAND(info.kind == FieldKind::kInteger);
+  *value = in.Integer(info.key, Fallback(info, *value));
+}
+
+void ReadField(MapReader& in, const FieldInfo& info, bool* value) {
+  GE_DEMAND(info.kind == FieldKind::kBool && !info.required);
+  *value = in.Bool(info.key, *value);
+}
+
+void ReadField(MapReader& in, const FieldInfo& info, std::string* value) {
+  GE_DEMAND(info.kind == FieldKind::kChoice && !info.required);
+  *value = in.Choice(info.key, info.choices, *value);
+}
+
+void ReadField(MapReader& in, const FieldInfo& info, Eigen::Vector3d* value) {
+  if (info.kind == FieldKind::kLengthVector) {
+    *value = in.LengthVector(info.key, Fallback(info, *value));
+    return;
+  }
+  GE_DEMAND(info.kind == FieldKind::kVector);
+  *value = in.Vector(info.key, Fallback(info, *value));
+}
+
+void ReadField(MapReader& in, const FieldInfo& info, std::optional<Eigen::AlignedBox3d>* value) {
+  GE_DEMAND(info.kind == FieldKind::kBox && !info.required);
+  std::optional<MapReader> box = in.MaybeMap(info.key);
+  if (!box) return;
+  *value = Eigen::AlignedBox3d(box->LengthVector("min", std::nullopt),
+                               box->LengthVector("max", std::nullopt));
+  box->Finish();
+}
+
+void FailField(const MapReader& in, const FieldInfo& info, const std::string& default_value) {
+  for (const std::string& form : {info.key, info.key + "_mm", info.key + "_deg"}) {
+    if (in.Has(form)) in.Fail(info.key, info.must);
+  }
+  ThrowInputError(
+      LocationOf(in.file(), in.node()),
+      in.prefix() + DisplayKey(info) + " (" + default_value + ", the default) must " + info.must);
 }
 
 }  // namespace ge::internal

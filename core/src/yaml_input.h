@@ -7,12 +7,15 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "ge/core/error.h"
+#include "ge/core/params.h"
 
 namespace ge::internal {
 
@@ -74,15 +77,41 @@ class MapReader {
   std::set<std::string> known_;
 };
 
-/// Runs settings.ValidateOrThrow(), whose messages name the field and its value, and
-/// blames what it throws on the file and line of the mapping `in` reads.
-template <typename Settings>
-void ValidateAt(const MapReader& in, const Settings& settings) {
-  try {
-    settings.ValidateOrThrow();
-  } catch (const InputError& e) {
-    ThrowInputError(LocationOf(in.file(), in.node()), e.what());
+// Read one field as `info` says it is written; an absent field keeps *value, its default.
+void ReadField(MapReader& in, const FieldInfo& info, double* value);
+void ReadField(MapReader& in, const FieldInfo& info, int* value);
+void ReadField(MapReader& in, const FieldInfo& info, std::int64_t* value);
+void ReadField(MapReader& in, const FieldInfo& info, bool* value);
+void ReadField(MapReader& in, const FieldInfo& info, std::string* value);
+void ReadField(MapReader& in, const FieldInfo& info, Eigen::Vector3d* value);
+void ReadField(MapReader& in, const FieldInfo& info, std::optional<Eigen::AlignedBox3d>* value);
+
+/// Throws for a field that failed its check: blamed on its value when the file gives it,
+/// else on the mapping, quoting `default_value`.
+[[noreturn]] void FailField(const MapReader& in, const FieldInfo& info,
+                            const std::string& default_value);
+
+/// Reads every field of `spec` from the mapping `in` into *params, then checks them all
+/// and blames the first bad one on its own line. Other keys are left to the caller, as
+/// is Finish().
+template <typename P>
+void ReadParams(MapReader& in, const ParamSpec<P>& spec, P* params) {
+  for (const ParamField<P>& field : spec.fields) {
+    std::visit([&](auto member) { ReadField(in, field.info, &(params->*member)); }, field.member);
   }
+  if (const ParamField<P>* bad = FirstInvalidField(spec, *params)) {
+    FailField(in, bad->info, bad->Describe(*params));
+  }
+}
+
+/// ReadParams on the optional mapping `key` of `in`, then Finish(); false when it is absent.
+template <typename P>
+bool ReadParamsMap(MapReader& in, const std::string& key, const ParamSpec<P>& spec, P* params) {
+  std::optional<MapReader> map = in.MaybeMap(key);
+  if (!map) return false;
+  ReadParams(*map, spec, params);
+  map->Finish();
+  return true;
 }
 
 }  // namespace ge::internal

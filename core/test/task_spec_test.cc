@@ -87,7 +87,8 @@ TEST_F(TaskSpecTest, SimulationSettingsAreReadAndChecked) {
   EXPECT_TRUE(task.simulation.shake);
   const std::string bad = Task("object: parts/cap.yaml\nsimulation: {time_step: 0.5}\n");
   EXPECT_THAT([&] { LoadTaskFile(bad); },
-              ThrowsMessage<InputError>(HasSubstr("task.yaml:2:13: simulation.time_step (0.5")));
+              ThrowsMessage<InputError>(
+                  HasSubstr("task.yaml:2:25: simulation.time_step (0.5) must be in (0, 0.02] s")));
   const std::string typo = Task("object: parts/cap.yaml\nsimulation: {hold_tim: 1}\n");
   EXPECT_THAT([&] { LoadTaskFile(typo); },
               ThrowsMessage<InputError>(HasSubstr("did you mean simulation.hold_time?")));
@@ -105,7 +106,7 @@ TEST_F(TaskSpecTest, PlanningSettingsAreReadAndChecked) {
   const std::string bad = Task("object: parts/cap.yaml\nplanning: {max_iterations: 0}\n");
   EXPECT_THAT([&] { LoadTaskFile(bad); },
               ThrowsMessage<InputError>(
-                  HasSubstr("task.yaml:2:11: planning.max_iterations (0) must be at least 1")));
+                  HasSubstr("task.yaml:2:28: planning.max_iterations (0) must be at least 1")));
   const std::string planner = Task("object: parts/cap.yaml\nplanning: {planner: prm}\n");
   EXPECT_THAT([&] { LoadTaskFile(planner); },
               ThrowsMessage<InputError>(HasSubstr("planning.planner (prm) must be one of")));
@@ -161,13 +162,17 @@ TEST_F(TaskSpecTest, BadCaptureBlocksNameTheFieldAndValue) {
   dir_.Write("depth.png", "x");
   dir_.Write("scene.bt", "x");
   const std::pair<std::string, std::string> cases[] = {
-      {"  capture: {cloud: scan.pcd, resolution: 0}\n", "capture.resolution (0.000000) must be"},
-      {"  capture: {cloud: scan.pcd, resolution_mm: -5}\n", "capture.resolution (-0.005000)"},
+      {"  capture: {cloud: scan.pcd, resolution: 0}\n",
+       "task.yaml:3:42: environment.capture.resolution (0) must be positive (m)"},
+      {"  capture: {cloud: scan.pcd, resolution_mm: -5}\n",
+       "task.yaml:3:45: environment.capture.resolution_mm (-5) must be positive"},
       {"  capture: {cloud: nope.pcd}\n", "capture.cloud (nope.pcd) must name an existing point"},
       {"  capture: {depth: depth.png}\n", "capture.intrinsics"},
       {"  capture: {cloud: scan.pcd, depth: depth.png}\n", "not both"},
       {"  capture: {cloud: scan.pcd, level: maybe}\n", "capture.level (maybe) must be true"},
-      {"  capture: {cloud: scan.pcd, crop: {min: [0, 0, 0], max: [1, -1, 1]}}\n", "capture.crop"},
+      {"  capture: {cloud: scan.pcd, crop: {min: [0, 0, 0], max: [1, -1, 1]}}\n",
+       "task.yaml:3:36: environment.capture.crop ({min: [0, 0, 0], max: [1, -1, 1]}) must have max "
+       "above min"},
       {"  octomap: scene.bt\n  capture: {cloud: scan.pcd}\n", "be left out when octomap"},
       {"  octomap: missing.bt\n", "octomap (missing.bt) must name an existing OctoMap"},
   };
@@ -190,6 +195,115 @@ TEST_F(TaskSpecTest, IntrinsicsFileNeedsEveryKey) {
   const std::string negative = dir_.Write("k3.yaml", "fx: -1\nfy: 525\ncx: 0\ncy: 0\n");
   EXPECT_THAT([&] { LoadIntrinsicsFile(negative); },
               ThrowsMessage<InputError>(HasSubstr("k3.yaml:1:5: fx (-1) must be a positive")));
+}
+
+// Each task section blames a bad value on the line and column of that value, not of the
+// section's mapping.
+TEST_F(TaskSpecTest, ABadFieldIsBlamedOnItsOwnLine) {
+  dir_.Write("scan.pcd", "x");
+  const std::pair<std::string, std::string> cases[] = {
+      {"sampling:\n  n: 500\n  normal_tolerance_deg: 95\n",
+       "task.yaml:4:25: sampling.normal_tolerance_deg (95) must be between 0 and 90 degrees"},
+      {"filter:\n  distance_mm: 5\n  angle_deg: -1\n",
+       "task.yaml:4:14: filter.angle_deg (-1) must be between 0 and 180 degrees"},
+      {"approach:\n  cone_deg: 45\n  direction: [0, 0, 0]\n",
+       "task.yaml:4:14: approach.direction ([0, 0, 0]) must be a non-zero vector"},
+      {"thresholds:\n  w_min: 0\n  i_max: -0.1\n",
+       "task.yaml:4:10: thresholds.i_max (-0.1) must be zero or more"},
+      {"simulation:\n  time_step: 0.002\n  contact_threshold_mm: 1\n",
+       "task.yaml:4:25: simulation.contact_threshold_mm (1) must be at least touch_distance"},
+      {"planning:\n  planner: rrt\n  workspace_margin_mm: -1\n",
+       "task.yaml:4:24: planning.workspace_margin_mm (-1) must be zero or more (m)"},
+      {"environment:\n  capture:\n    cloud: scan.pcd\n    outlier_stddev: 0\n",
+       "task.yaml:5:21: environment.capture.outlier_stddev (0) must be positive"},
+      {"environment:\n  capture:\n    cloud: scan.pcd\n    crop:\n      min: [0, 0, 0]\n"
+       "      max: [1, 1, x]\n",
+       "task.yaml:7:12: environment.capture.crop.max ([1, 1, x]) must be a list of three numbers"},
+      {"environment:\n  planes:\n    - offset: 0\n      normal: [0, 0, 0]\n",
+       "task.yaml:5:15: environment.planes[0].normal ([0, 0, 0]) must be a non-zero vector"},
+      {"environment:\n  boxes:\n    - pose: {xyz: [0, 0, 0]}\n      size_mm: [10, 0, 10]\n",
+       "task.yaml:5:16: environment.boxes[0].size_mm ([10, 0, 10]) must hold three positive"},
+  };
+  for (const auto& [body, message] : cases) {
+    const std::string path = Task("object: parts/cap.yaml\n" + body);
+    EXPECT_THAT([&] { LoadTaskFile(path); }, ThrowsMessage<InputError>(HasSubstr(message))) << body;
+  }
+}
+
+// A default that another field makes invalid has no line of its own: the section is blamed.
+TEST_F(TaskSpecTest, ADefaultMadeInvalidIsBlamedOnTheSection) {
+  const std::string path = Task("object: parts/cap.yaml\nsimulation:\n  touch_distance_mm: 3\n");
+  EXPECT_THAT([&] { LoadTaskFile(path); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("task.yaml:3:3: simulation.contact_threshold (0.0025, the default) "
+                            "must be at least touch_distance")));
+}
+
+TEST_F(TaskSpecTest, ALengthInMetresAndInMillimetresBothIsRefused) {
+  const std::string path =
+      Task("object: parts/cap.yaml\nsampling:\n  clearance: 0.01\n  clearance_mm: 10\n");
+  EXPECT_THAT([&] { LoadTaskFile(path); },
+              ThrowsMessage<InputError>(HasSubstr("task.yaml:4:17: sampling.clearance_mm (10) "
+                                                  "must not be given together with "
+                                                  "sampling.clearance")));
+}
+
+TEST_F(TaskSpecTest, AnUnknownSectionKeyGetsASuggestion) {
+  const std::string path = Task("object: parts/cap.yaml\nfilter:\n  distanse_mm: 5\n");
+  EXPECT_THAT(
+      [&] { LoadTaskFile(path); },
+      ThrowsMessage<InputError>(HasSubstr(
+          "task.yaml:3:3: unknown key filter.distanse_mm (did you mean filter.distance_mm?)")));
+}
+
+// Every SimParams field has its own key now, lengths in m or mm.
+TEST_F(TaskSpecTest, EverySimulationFieldIsReadable) {
+  const TaskSpec task = LoadTaskFile(Task(R"(object: parts/cap.yaml
+simulation:
+  close_timeout: 3
+  rest_speed: 0.002
+  rest_time: 0.03
+  max_body_speed: 9
+  max_penetration_mm: 4
+  penetration_time: 0.02
+  crash_time: 0.06
+  touch_distance_mm: 1.5
+  contact_threshold: 0.003
+  patch_time: 0.2
+  shake_amplitude_mm: 10
+  shake_frequency: 3
+  collision_margin_mm: 2
+  jaw_mass: 0.2
+)"));
+  const SimParams& s = task.simulation;
+  EXPECT_EQ(s.close_timeout, 3);
+  EXPECT_EQ(s.rest_speed, 0.002);
+  EXPECT_EQ(s.rest_time, 0.03);
+  EXPECT_EQ(s.max_body_speed, 9);
+  EXPECT_EQ(s.max_penetration, 1e-3 * 4);
+  EXPECT_EQ(s.penetration_time, 0.02);
+  EXPECT_EQ(s.crash_time, 0.06);
+  EXPECT_EQ(s.touch_distance, 1e-3 * 1.5);
+  EXPECT_EQ(s.contact_threshold, 0.003);
+  EXPECT_EQ(s.patch_time, 0.2);
+  EXPECT_EQ(s.shake_amplitude, 1e-3 * 10);
+  EXPECT_EQ(s.shake_frequency, 3);
+  EXPECT_EQ(s.collision_margin, 1e-3 * 2);
+  EXPECT_EQ(s.jaw_mass, 0.2);
+  EXPECT_EQ(s.time_step, SimParams{}.time_step);
+}
+
+// The file's units become SI by one multiplication each, bit for bit as they always have.
+TEST_F(TaskSpecTest, UnitsConvertBitForBit) {
+  const TaskSpec task = LoadTaskFile(
+      Task("object: parts/cap.yaml\napproach: {direction: [0, 3, 4], cone_deg: 33}\n"
+           "sampling: {normal_tolerance_deg: 7, clearance_mm: 3}\nfilter: {angle_deg: 11}\n"));
+  EXPECT_EQ(task.approach.cone_angle, M_PI / 180.0 * 33);
+  EXPECT_EQ(task.approach.direction, Eigen::Vector3d(0, 3, 4).normalized());
+  EXPECT_EQ(task.sampling.normal_tolerance, M_PI / 180.0 * 7);
+  EXPECT_EQ(task.sampling.clearance, 1e-3 * 3);
+  EXPECT_EQ(task.filter.angle, M_PI / 180.0 * 11);
+  EXPECT_EQ(task.filter.distance, FilterParams{}.distance);
 }
 
 }  // namespace ge

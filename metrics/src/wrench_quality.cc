@@ -90,10 +90,13 @@ Hull BuildHull(const Eigen::Matrix<double, kWrenchDim, Eigen::Dynamic>& wrenches
 
 }  // namespace
 
-void WrenchParams::ValidateOrThrow() const {
-  if (cone_edges < 3) {
-    throw InputError("cone_edges (" + std::to_string(cone_edges) + ") must be at least 3");
-  }
+const ParamSpec<WrenchParams>& WrenchParams::Spec() {
+  static const ParamSpec<WrenchParams> spec{
+      "",
+      {IntegerField(
+          "cone_edges", &WrenchParams::cone_edges,
+          [](const WrenchParams& p) { return p.cone_edges >= 3; }, "be at least 3")}};
+  return spec;
 }
 
 std::string_view ToString(WrenchStatus status) {

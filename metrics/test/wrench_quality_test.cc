@@ -122,11 +122,15 @@ double BruteForceEpsilon(const Eigen::Matrix<double, 6, Eigen::Dynamic>& points)
   return nearest > kTolerance && std::isfinite(nearest) ? nearest : 0;
 }
 
-TEST(WrenchParamsTest, DefaultsValidate) { EXPECT_NO_THROW(WrenchParams{}.ValidateOrThrow()); }
+TEST(WrenchParamsTest, DefaultsValidate) {
+  EXPECT_TRUE(WrenchParams{}.IsValid());
+  EXPECT_NO_THROW(WrenchParams{}.ValidateOrThrow());
+}
 
 TEST(WrenchParamsTest, RejectsFewerThanThreeConeEdges) {
   EXPECT_THAT([] { WrenchParams{2}.ValidateOrThrow(); },
               ThrowsMessage<InputError>(HasSubstr("cone_edges (2) must be at least 3")));
+  EXPECT_FALSE(WrenchParams{2}.IsValid());
   EXPECT_NO_THROW(WrenchParams{3}.ValidateOrThrow());
 }
 

@@ -231,7 +231,10 @@ TEST(ApproachPlannerTest, NoStartAboveTheTableIsInvalidStart) {
   EXPECT_THAT(r.message, HasSubstr("start poses"));
 }
 
-TEST(PlannerParamsTest, DefaultsValidate) { EXPECT_NO_THROW(PlannerParams{}.ValidateOrThrow()); }
+TEST(PlannerParamsTest, DefaultsValidate) {
+  EXPECT_TRUE(PlannerParams{}.IsValid());
+  EXPECT_NO_THROW(PlannerParams{}.ValidateOrThrow());
+}
 
 TEST(PlannerParamsTest, RejectsBadValuesNamingTheField) {
   auto message = [](const PlannerParams& p) {
@@ -244,19 +247,21 @@ TEST(PlannerParamsTest, RejectsBadValuesNamingTheField) {
   };
   PlannerParams p;
   p.resolution = 0;
-  EXPECT_THAT(message(p), HasSubstr("planning.resolution (0.000000) must be positive"));
+  EXPECT_THAT(message(p), HasSubstr("planning.resolution (0) must be positive"));
   p = PlannerParams{};
   p.time_budget = -1;
-  EXPECT_THAT(message(p), HasSubstr("planning.time_budget (-1.000000) must be positive"));
+  EXPECT_THAT(message(p), HasSubstr("planning.time_budget (-1) must be positive"));
   p = PlannerParams{};
   p.max_iterations = 0;
   EXPECT_THAT(message(p), HasSubstr("planning.max_iterations (0) must be at least 1"));
   p = PlannerParams{};
   p.planner = "prm";
-  EXPECT_THAT(message(p), HasSubstr("planning.planner (prm) must be one of rrtconnect, rrt"));
+  EXPECT_THAT(message(p), HasSubstr("planning.planner (prm) must be one of: rrtconnect, rrt"));
   p.planner = "rrt";
   EXPECT_NO_THROW(p.ValidateOrThrow());
+  EXPECT_TRUE(p.IsValid());
   p.resolution = -0.001;
+  EXPECT_FALSE(p.IsValid());
   EXPECT_THROW(ApproachPlanner(OpenTable(), ReferenceGrippers()[0], p), InputError);
 }
 

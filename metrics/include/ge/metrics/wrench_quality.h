@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "ge/core/grasp.h"
+#include "ge/core/params.h"
 
 namespace ge::metrics {
 
@@ -30,8 +31,12 @@ namespace ge::metrics {
 
 struct WrenchParams {
   int cone_edges{8};  // edges of each linearised friction cone, >= 3
+
+  /// The fields with their checks.
+  static const ParamSpec<WrenchParams>& Spec();
+  bool IsValid() const { return FirstInvalidField(Spec(), *this) == nullptr; }
   /// Throws InputError naming the field and its value.
-  void ValidateOrThrow() const;
+  void ValidateOrThrow() const { ValidateParamsOrThrow(Spec(), *this); }
 };
 
 /// Why epsilon has the value it has.

@@ -1,0 +1,202 @@
+#pragma once
+
+// One description per parameter struct: each field's file key, how it is written, the
+// member it fills and its check. core's YAML loader reads a struct through it, and
+// IsValid()/ValidateOrThrow() run the same checks, so every rule is written once.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "ge/core/error.h"
+
+namespace ge {
+
+/// How a field is written in a file.
+enum class FieldKind {
+  kNumber,        // `key: 0.5`
+  kInteger,       // `key: 20`
+  kLength,        // `key: 0.01` in m, or `key_mm: 10`
+  kAngle,         // `key_deg: 15`; radians in code
+  kBool,          // `key: true`
+  kChoice,        // `key: rrt`, one of `choices`
+  kVector,        // `key: [x, y, z]`
+  kLengthVector,  // `key: [x, y, z]` in m, or `key_mm: [...]`
+  kBox,           // `key: {min: [x, y, z], max: [x, y, z]}`, each a length vector
+};
+
+/// The part of a field that does not depend on its struct.
+struct FieldInfo {
+  std::string key;  // as in the file, without the `_mm` or `_deg` suffix
+  FieldKind kind{FieldKind::kNumber};
+  std::string must;                  // "be positive (m)": what a valid value is
+  std::vector<std::string> choices;  // kChoice only
+  bool required{false};              // no default: the file must give it
+};
+
+template <typename P>
+using ParamMember =
+    std::variant<double P::*, int P::*, std::int64_t P::*, bool P::*, std::string P::*,
+                 Eigen::Vector3d P::*, std::optional<Eigen::AlignedBox3d> P::*>;
+
+/// One field of the parameter struct P.
+template <typename P>
+struct ParamField {
+  FieldInfo info;
+  ParamMember<P> member;
+  bool (*ok)(const P&){nullptr};  // nullptr: any value (a choice is checked against its list)
+
+  bool IsValidIn(const P& p) const;
+  /// This field of `p` as the file would spell it (an angle in degrees).
+  std::string Describe(const P& p) const;
+};
+
+/// The fields of P, in the order they are read and checked.
+template <typename P>
+struct ParamSpec {
+  std::string section;  // the fields' dotted prefix in messages: "simulation"; may be empty
+  std::vector<ParamField<P>> fields;
+};
+
+namespace internal {
+
+template <typename T>
+struct NoDeduce {
+  using type = T;
+};
+template <typename P>
+using Check = typename NoDeduce<bool (*)(const P&)>::type;
+
+std::string FormatNumber(double x);
+std::string FormatVector(const Eigen::Vector3d& v);
+std::string FormatBox(const std::optional<Eigen::AlignedBox3d>& box);
+std::string ChoiceMust(const std::vector<std::string>& choices);
+/// The key as it names the field in a message: `key_deg` for an angle, else `key`.
+std::string DisplayKey(const FieldInfo& info);
+[[noreturn]] void ThrowInvalidField(const std::string& section, const FieldInfo& info,
+                                    const std::string& value);
+
+template <typename P, typename T>
+ParamField<P> MakeField(const char* key, FieldKind kind, T P::*member, Check<P> ok,
+                        const char* must) {
+  return {FieldInfo{key, kind, must, {}, false}, member, ok};
+}
+
+}  // namespace internal
+
+// The field makers: P is deduced from the member, and `ok` is a captureless lambda.
+template <typename P>
+ParamField<P> NumberField(const char* key, double P::*member, internal::Check<P> ok,
+                          const char* must) {
+  return internal::MakeField(key, FieldKind::kNumber, member, ok, must);
+}
+template <typename P>
+ParamField<P> LengthField(const char* key, double P::*member, internal::Check<P> ok,
+                          const char* must) {
+  return internal::MakeField(key, FieldKind::kLength, member, ok, must);
+}
+template <typename P>
+ParamField<P> AngleField(const char* key, double P::*member, internal::Check<P> ok,
+                         const char* must) {
+  return internal::MakeField(key, FieldKind::kAngle, member, ok, must);
+}
+template <typename P, typename Int>
+ParamField<P> IntegerField(const char* key, Int P::*member, internal::Check<P> ok,
+                           const char* must) {
+  return internal::MakeField(key, FieldKind::kInteger, member, ok, must);
+}
+template <typename P>
+ParamField<P> BoolField(const char* key, bool P::*member) {
+  return internal::MakeField<P>(key, FieldKind::kBool, member, nullptr, "be true or false");
+}
+template <typename P>
+ParamField<P> ChoiceField(const char* key, std::string P::*member,
+                          std::vector<std::string> choices) {
+  ParamField<P> field = internal::MakeField<P>(key, FieldKind::kChoice, member, nullptr, "");
+  field.info.must = internal::ChoiceMust(choices);
+  field.info.choices = std::move(choices);
+  return field;
+}
+template <typename P>
+ParamField<P> VectorField(const char* key, Eigen::Vector3d P::*member, internal::Check<P> ok,
+                          const char* must) {
+  return internal::MakeField(key, FieldKind::kVector, member, ok, must);
+}
+template <typename P>
+ParamField<P> LengthVectorField(const char* key, Eigen::Vector3d P::*member, internal::Check<P> ok,
+                                const char* must) {
+  return internal::MakeField(key, FieldKind::kLengthVector, member, ok, must);
+}
+template <typename P>
+ParamField<P> BoxField(const char* key, std::optional<Eigen::AlignedBox3d> P::*member,
+                       internal::Check<P> ok, const char* must) {
+  return internal::MakeField(key, FieldKind::kBox, member, ok, must);
+}
+
+/// `field` with no default: a file that leaves it out is refused.
+template <typename P>
+ParamField<P> Required(ParamField<P> field) {
+  field.info.required = true;
+  return field;
+}
+
+template <typename P>
+bool ParamField<P>::IsValidIn(const P& p) const {
+  if (info.kind == FieldKind::kChoice) {
+    const std::string& value = p.*std::get<std::string P::*>(member);
+    for (const std::string& c : info.choices) {
+      if (value == c) return true;
+    }
+    return false;
+  }
+  return ok == nullptr || ok(p);
+}
+
+template <typename P>
+std::string ParamField<P>::Describe(const P& p) const {
+  return std::visit(
+      [&](auto m) -> std::string {
+        using T = std::decay_t<decltype(p.*m)>;
+        const T& value = p.*m;
+        if constexpr (std::is_same_v<T, double>) {
+          return internal::FormatNumber(info.kind == FieldKind::kAngle ? value * 180 / M_PI
+                                                                       : value);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          return value ? "true" : "false";
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return value;
+        } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+          return internal::FormatVector(value);
+        } else if constexpr (std::is_same_v<T, std::optional<Eigen::AlignedBox3d>>) {
+          return internal::FormatBox(value);
+        } else {
+          return std::to_string(value);
+        }
+      },
+      member);
+}
+
+/// The first field of `p` that fails its check, or nullptr.
+template <typename P>
+const ParamField<P>* FirstInvalidField(const ParamSpec<P>& spec, const P& p) {
+  for (const ParamField<P>& field : spec.fields) {
+    if (!field.IsValidIn(p)) return &field;
+  }
+  return nullptr;
+}
+
+/// Throws InputError("section.key (value) must ...") for the first field that fails.
+template <typename P>
+void ValidateParamsOrThrow(const ParamSpec<P>& spec, const P& p) {
+  if (const ParamField<P>* bad = FirstInvalidField(spec, p)) {
+    internal::ThrowInvalidField(spec.section, bad->info, bad->Describe(p));
+  }
+}
+
+}  // namespace ge
