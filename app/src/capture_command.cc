@@ -50,12 +50,15 @@ CaptureSettings SettingsFor(const CaptureOptions& options, const TaskSpec& task)
     const std::vector<double>& p = options.camera_pose;
     s.X_AS = PoseFromXyzRpy({p[0], p[1], p[2]}, M_PI / 180 * Eigen::Vector3d(p[3], p[4], p[5]));
   }
+  // The task's settings were checked as it loaded; what the command line changes is checked
+  // here, before Capture demands valid settings.
   if (options.resolution_option->count() > 0) {
-    if (!(options.resolution > 0)) {
-      ThrowInputError({"command line"},
-                      "--resolution (" + Number(options.resolution) + ") must be positive (m)");
-    }
     s.resolution = options.resolution;
+    try {
+      s.ValidateOrThrow();
+    } catch (const InputError& e) {
+      ThrowInputError({"command line"}, "--resolution: " + std::string(e.what()));
+    }
   }
   return s;
 }

@@ -31,7 +31,7 @@ constexpr const char* kQhullOptions[] = {"Q0", "C-0 Qx"};
 
 void DemandValidInput(const std::vector<Contact>& contacts, const Eigen::Vector3d& p_OCom,
                       double torque_radius, const WrenchParams& params) {
-  GE_DEMAND(params.cone_edges >= 3);
+  GE_DEMAND(params.IsValid());
   GE_DEMAND(std::isfinite(torque_radius) && torque_radius > 0);
   GE_DEMAND(p_OCom.allFinite());
   for (const Contact& contact : contacts) {

@@ -292,7 +292,7 @@ TEST(EpsilonDeathTest, NonUnitNormalIsAnInvariant) {
 }
 
 TEST(EpsilonDeathTest, UnvalidatedConeEdgesAreAnInvariant) {
-  EXPECT_DEATH(Epsilon(JawGrasp({{0, 0}}, 0.5), 2), "cone_edges >= 3");
+  EXPECT_DEATH(Epsilon(JawGrasp({{0, 0}}, 0.5), 2), "params.IsValid()");
 }
 
 }  // namespace

@@ -255,7 +255,7 @@ class ApproachPlanner::Impl {
         distance_(task.simulation.approach_distance),
         clearance_(task.sampling.clearance),
         geometry_(gripper) {
-    params_.ValidateOrThrow();
+    GE_DEMAND(params_.IsValid());
     static std::once_flag quiet;
     // OMPL logs every solve at INFO; the outcome is in the result instead.
     std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });

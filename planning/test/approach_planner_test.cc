@@ -262,7 +262,13 @@ TEST(PlannerParamsTest, RejectsBadValuesNamingTheField) {
   EXPECT_TRUE(p.IsValid());
   p.resolution = -0.001;
   EXPECT_FALSE(p.IsValid());
-  EXPECT_THROW(ApproachPlanner(OpenTable(), ReferenceGrippers()[0], p), InputError);
+}
+
+// The task loader validates the settings; the planner only demands that it did.
+TEST(PlannerParamsDeathTest, UnvalidatedParamsAreAnInvariant) {
+  PlannerParams p;
+  p.resolution = -0.001;
+  EXPECT_DEATH(ApproachPlanner(OpenTable(), ReferenceGrippers()[0], p), "params_.IsValid()");
 }
 
 // Unidirectional RRT rarely enters the narrow tube of a goal with the jaws around the part

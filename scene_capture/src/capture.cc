@@ -43,7 +43,7 @@ Eigen::Isometry3d LevellingFrame(const Eigen::Vector3d& n, double offset,
 
 SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
                  const std::vector<PlacedMesh>& parts, CaptureReport* report) {
-  settings.ValidateOrThrow();
+  GE_DEMAND(settings.IsValid());
   CaptureReport r;
   const auto require_points = [&](const Points& points, const std::string& stage,
                                   const std::string& hint) {

@@ -101,7 +101,7 @@ void ResolveMap(TaskSpec* task, const std::string& cache_dir) {
   }
   if (!env.capture) return;
   const CaptureSettings& settings = *env.capture;
-  settings.ValidateOrThrow();
+  GE_DEMAND(settings.IsValid());
   const std::vector<PlacedMesh> parts = TaskParts(*task);
   const std::string source = settings.cloud.empty() ? settings.depth : settings.cloud;
   if (source.empty()) throw InputError("capture: names neither a cloud nor a depth image");

@@ -217,12 +217,12 @@ TEST(CaptureTest, AllNaNScan) {
                   HasSubstr("synthetic.pcd: no points left after dropping non-finite points")));
 }
 
-TEST(CaptureTest, BadResolution) {
+// The task loader and the command line validate the settings; Capture demands it.
+TEST(CaptureDeathTest, BadResolutionIsAnInvariant) {
   for (const double resolution : {0.0, -0.01}) {
     CaptureSettings settings;
     settings.resolution = resolution;
-    EXPECT_THAT([&] { Capture(SyntheticScan(10, 1), settings, {}, nullptr); },
-                ThrowsMessage<InputError>(HasSubstr("capture.resolution")));
+    EXPECT_DEATH(Capture(SyntheticScan(10, 1), settings, {}, nullptr), "settings.IsValid()");
   }
 }
 

@@ -44,7 +44,7 @@ struct PlanResult {
 class ApproachPlanner {
  public:
   /// Keeps references to nothing: `task` and `gripper` are copied into collision geometry.
-  /// Throws InputError when `params` are invalid.
+  /// Demands params.IsValid(): the task loader has checked them.
   ApproachPlanner(const TaskSpec& task, const GripperDesign& gripper, const PlannerParams& params);
   ~ApproachPlanner();
   ApproachPlanner(ApproachPlanner&&) noexcept;
