@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -90,7 +91,8 @@ ParamField<P> MakeField(const char* key, FieldKind kind, T P::*member, Check<P> 
 
 }  // namespace internal
 
-// The field makers: P is deduced from the member, and `ok` is a captureless lambda.
+// The field makers: P is deduced from the member; `ok` is a captureless lambda over the
+// whole struct (so a check may compare fields), or nullptr for none.
 template <typename P>
 ParamField<P> NumberField(const char* key, double P::*member, internal::Check<P> ok,
                           const char* must) {
