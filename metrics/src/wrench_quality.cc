@@ -31,7 +31,7 @@ constexpr const char* kQhullOptions[] = {"Q0", "C-0 Qx"};
 
 void DemandValidInput(const std::vector<Contact>& contacts, const Eigen::Vector3d& p_OCom,
                       double torque_radius, const WrenchParams& params) {
-  GE_DEMAND(params.cone_edges >= 3);
+  GE_DEMAND(params.IsValid());
   GE_DEMAND(std::isfinite(torque_radius) && torque_radius > 0);
   GE_DEMAND(p_OCom.allFinite());
   for (const Contact& contact : contacts) {
@@ -90,10 +90,13 @@ Hull BuildHull(const Eigen::Matrix<double, kWrenchDim, Eigen::Dynamic>& wrenches
 
 }  // namespace
 
-void WrenchParams::ValidateOrThrow() const {
-  if (cone_edges < 3) {
-    throw InputError("cone_edges (" + std::to_string(cone_edges) + ") must be at least 3");
-  }
+const ParamSpec<WrenchParams>& WrenchParams::Spec() {
+  static const ParamSpec<WrenchParams> spec{
+      "",
+      {IntegerField(
+          "cone_edges", &WrenchParams::cone_edges,
+          [](const WrenchParams& p) { return p.cone_edges >= 3; }, "be at least 3")}};
+  return spec;
 }
 
 std::string_view ToString(WrenchStatus status) {
