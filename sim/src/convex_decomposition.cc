@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <cstring>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 
@@ -161,29 +160,23 @@ std::optional<ConvexDecomposition> Deserialize(const std::string& bytes, std::ui
   return d;
 }
 
-// What is wrong with the params, naming the field and its value, or "" when nothing is.
-std::string ParamsProblem(const DecompositionParams& params) {
-  if (!(params.concavity > 0) || !std::isfinite(params.concavity)) {
-    std::ostringstream what;
-    what << "concavity (" << params.concavity << ") must be positive and finite";
-    return what.str();
-  }
-  if (params.max_hull_vertices < 4) {
-    return "max_hull_vertices (" + std::to_string(params.max_hull_vertices) +
-           ") must be at least 4";
-  }
-  if (params.min_clusters < 1) {
-    return "min_clusters (" + std::to_string(params.min_clusters) + ") must be at least 1";
-  }
-  return "";
-}
-
 }  // namespace
 
-bool DecompositionParams::IsValid() const { return ParamsProblem(*this).empty(); }
-
-void DecompositionParams::ValidateOrThrow() const {
-  if (std::string problem = ParamsProblem(*this); !problem.empty()) throw InputError(problem);
+const ParamSpec<DecompositionParams>& DecompositionParams::Spec() {
+  using P = DecompositionParams;
+  static const ParamSpec<P> spec{
+      "",
+      {NumberField(
+           "concavity", &P::concavity,
+           [](const P& p) { return p.concavity > 0 && std::isfinite(p.concavity); },
+           "be positive and finite"),
+       IntegerField(
+           "max_hull_vertices", &P::max_hull_vertices,
+           [](const P& p) { return p.max_hull_vertices >= 4; }, "be at least 4"),
+       IntegerField(
+           "min_clusters", &P::min_clusters, [](const P& p) { return p.min_clusters >= 1; },
+           "be at least 1")}};
+  return spec;
 }
 
 ConvexDecomposition DecomposeConvex(const TriangleMesh& mesh, const DecompositionParams& params,

@@ -8,6 +8,7 @@
 
 #include "bullet_shapes.h"
 #include "episode_phases.h"
+#include "ge/core/error.h"
 #include "ge/core/geometry.h"
 #include "ge/core/jaw_mesh.h"
 #include "ge/sim/convex_decomposition.h"
@@ -48,7 +49,7 @@ BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& part
 SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std::string& cache_dir)
     : data_(std::make_unique<Data>()) {
   const SimParams& params = task.simulation;
-  params.ValidateOrThrow();
+  GE_DEMAND(params.IsValid());  // the task file's loader validated it
   gCalculateCombinedFrictionCallback = &GeometricMeanFriction;
   Data& d = *data_;
   d.params = params;

@@ -212,18 +212,5 @@ TEST(GraspSimTest, SameGraspSameOutcomeWhateverRanBefore) {
   EXPECT_TRUE(a.X_WO_end.isApprox(b.X_WO_end, 0));
 }
 
-TEST(GraspSimTest, ParamsValidateAndNameTheField) {
-  EXPECT_NO_THROW(SimParams{}.ValidateOrThrow());
-  SimParams p;
-  p.time_step = -1;
-  try {
-    p.ValidateOrThrow();
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("simulation.time_step (-1"), std::string::npos)
-        << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace ge::sim

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ge/core/mesh.h"
+#include "ge/core/params.h"
 
 namespace ge::sim {
 
@@ -27,10 +28,11 @@ struct DecompositionParams {
   int max_hull_vertices{64};
   /// HACD stops merging clusters at this many parts even when they are convex enough (>= 1).
   int min_clusters{1};
-  /// Whether ValidateOrThrow would pass.
-  bool IsValid() const;
-  /// Throws InputError naming the field and its value.
-  void ValidateOrThrow() const;
+  /// The fields and their checks (no file sets them; code does).
+  static const ParamSpec<DecompositionParams>& Spec();
+  bool IsValid() const { return FirstInvalidField(Spec(), *this) == nullptr; }
+  /// Throws InputError naming the first bad field and its value.
+  void ValidateOrThrow() const { ValidateParamsOrThrow(Spec(), *this); }
 };
 
 /// Convex parts whose union approximates the mesh; each part is a point set (its hull's
