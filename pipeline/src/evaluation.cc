@@ -97,7 +97,11 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
     plan_seconds[i] = plan.seconds;
     if (episodes[i]) return;
     if (!Reachable(plan.status)) {
-      record(i, {targets[i].id, Outcome::kFailure, FailureReason::kUnreachable});
+      sim::EpisodeFigures figures;
+      figures.unreachable = true;
+      const sim::EpisodeVerdict verdict =
+          sim::Verdict(figures, task.thresholds, task.simulation.slip_limit);
+      record(i, {targets[i].id, verdict.outcome, verdict.reason});
       return;
     }
     if (!workspaces[worker]) workspaces[worker] = std::make_unique<sim::SimWorkspace>(model);

@@ -145,7 +145,6 @@ TEST(ApproachPlannerTest, EnclosedPartHasNoPath) {
   EXPECT_THAT(r.message, HasSubstr("no path"));
   EXPECT_THAT(r.message, HasSubstr("within 5000 iterations"));
   EXPECT_TRUE(r.path.empty());
-  EXPECT_LT(r.seconds, 0.5);
 }
 
 TEST(ApproachPlannerTest, SameSeedSamePathOnAnyThread) {

@@ -4,6 +4,7 @@ namespace ge::sim {
 
 EpisodeVerdict Verdict(const EpisodeFigures& figures, const Thresholds& thresholds,
                        double slip_limit) {
+  if (figures.unreachable) return {Outcome::kFailure, FailureReason::kUnreachable};
   if (figures.unstable) return {Outcome::kUnstable, FailureReason::kUnstable};
   if (figures.hit_fixed) return {Outcome::kFailure, FailureReason::kFixedCollision};
   if (figures.blocked) return {Outcome::kFailure, FailureReason::kBlocked};

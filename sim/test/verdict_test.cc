@@ -50,6 +50,16 @@ TEST(VerdictTest, DefaultFiguresAreADrop) {
   ExpectVerdict(EpisodeFigures{}, Outcome::kFailure, FailureReason::kDropped);
 }
 
+// A target without an approach is never simulated: its other figures are the defaults.
+TEST(VerdictTest, AnUnreachableTargetIsAFailure) {
+  EpisodeFigures f;
+  f.unreachable = true;
+  ExpectVerdict(f, Outcome::kFailure, FailureReason::kUnreachable);
+  f = Worst();
+  f.unreachable = true;
+  ExpectVerdict(f, Outcome::kFailure, FailureReason::kUnreachable);
+}
+
 TEST(VerdictTest, UnstableWinsOverEverything) {
   ExpectVerdict(Worst(), Outcome::kUnstable, FailureReason::kUnstable);
 }

@@ -10,6 +10,7 @@ namespace ge::sim {
 /// What one episode observed: the figures its verdict rests on. An episode that stopped
 /// early leaves the later figures at their defaults.
 struct EpisodeFigures {
+  bool unreachable{false};        // no collision-free approach: no episode ran at all
   bool unstable{false};           // the physics blew up: non-finite state, speed, deep penetration
   bool hit_fixed{false};          // the gripper touched a fixed obstacle
   bool blocked{false};            // the approaching gripper rammed a body it could not push aside
@@ -27,8 +28,8 @@ struct EpisodeVerdict {
 };
 
 /// The outcome of an episode and why, from its figures alone. The first that applies wins:
-/// unstable, fixed collision, blocked, out of time (slipped), missed, dropped (not held),
-/// slipped (slip >= slip_limit, m); then interference above thresholds.i_max, else success;
+/// unreachable, unstable, fixed collision, blocked, out of time (slipped), missed, dropped (not
+/// held), slipped (slip >= slip_limit, m); then interference above thresholds.i_max, else success;
 /// and either turns into a low_wrench failure when epsilon is known and below w_min.
 EpisodeVerdict Verdict(const EpisodeFigures& figures, const Thresholds& thresholds,
                        double slip_limit);
