@@ -4,8 +4,8 @@ add_library(ge_app STATIC
   src/evaluate_command.cc
   src/capture_command.cc
   src/study_command.cc
-  src/study.cc
   src/study_report.cc
+  src/run_report.cc
   src/progress.cc
   src/plots.cc
   src/run_options.cc
@@ -13,6 +13,8 @@ add_library(ge_app STATIC
 target_include_directories(ge_app PUBLIC src)
 target_link_libraries(ge_app PUBLIC ge::pipeline ge::store CLI11::CLI11 nlohmann_json::nlohmann_json
                              PRIVATE ge::scene_capture opencv_core opencv_imgproc opencv_imgcodecs)
+# Only for sim::DefaultCacheDir(), until it moves to core; then this link goes.
+target_link_libraries(ge_app PRIVATE ge::sim)
 
 add_executable(gripper-eval src/main.cc)
 target_link_libraries(gripper-eval PRIVATE ge_app)
@@ -20,7 +22,8 @@ target_compile_definitions(gripper-eval PRIVATE GE_VERSION="${PROJECT_VERSION}")
 # The binary lives at build/gripper-eval, as the README's commands use it.
 set_target_properties(gripper-eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-ge_add_test(ge_app_test test/plots_test.cc test/progress_test.cc test/study_test.cc)
+ge_add_test(ge_app_test test/plots_test.cc test/progress_test.cc test/run_options_test.cc
+  test/run_report_test.cc test/study_report_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_app_test PRIVATE ge_app opencv_core opencv_imgcodecs)
   target_include_directories(ge_app_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)

@@ -1,10 +1,13 @@
-add_library(ge_pipeline src/sampling.cc src/evaluation.cc src/episode_writer.cc)
+add_library(ge_pipeline src/sampling.cc src/evaluation.cc src/episode_writer.cc src/run_json.cc
+                        src/study.cc)
 add_library(ge::pipeline ALIAS ge_pipeline)
 target_include_directories(ge_pipeline PUBLIC include PRIVATE src)
-target_link_libraries(ge_pipeline PUBLIC ge::core ge::grasp ge::planning ge::sim ge::store
-                                          ge::metrics)
+# Planning and simulation are the pipeline's business: its headers speak core and metrics.
+target_link_libraries(ge_pipeline PUBLIC ge::core ge::grasp ge::store ge::metrics
+                                         nlohmann_json::nlohmann_json
+                                  PRIVATE ge::planning ge::sim)
 
-ge_add_test(ge_pipeline_test test/sampling_test.cc test/evaluation_test.cc)
+ge_add_test(ge_pipeline_test test/sampling_test.cc test/evaluation_test.cc test/study_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_pipeline_test PRIVATE ge::pipeline)
   target_include_directories(ge_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)

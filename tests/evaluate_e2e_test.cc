@@ -48,7 +48,18 @@ TEST(EvaluateExample, PrintsTheTableAndClumsyLosesToFlat) {
   ASSERT_EQ(report.size(), 7u);
   for (const auto& r : report) {
     EXPECT_GT(r["counts"]["episodes"].get<int>(), 0) << r["gripper"];
-    EXPECT_TRUE(r["metrics"].contains("W20"));
+    EXPECT_TRUE(r.contains("W20"));
+  }
+  // runs.csv: the study's per-run layout, every count, the same metrics as metrics.csv.
+  const std::string runs_csv = ReadFile(dir.Path("ex/runs.csv"));
+  EXPECT_EQ(runs_csv.rfind("task,gripper,seed,S,C,W,W20,draws,", 0), 0u) << runs_csv;
+  const auto runs = ReadCsv(dir.Path("ex/runs.csv"));
+  ASSERT_EQ(runs.size(), 7u);
+  for (const auto& [gripper, cells] : rows) {
+    const std::vector<std::string>& run = runs.at(gripper);
+    EXPECT_EQ(std::vector<std::string>(run.begin(), run.begin() + 7),
+              std::vector<std::string>(cells.begin(), cells.begin() + 7))
+        << gripper;
   }
 }
 
@@ -66,7 +77,7 @@ TEST(EvaluateBelt, RotorCapSameForOneAndTwoThreads) {
   EXPECT_GT(report["counts"]["episodes"].get<int>(), 0);
   EXPECT_EQ(report["counts"]["episodes"].get<int>(),
             report["counts"]["filtered_targets"].get<int>());
-  EXPECT_FALSE(report["metrics"]["S"].is_null());
+  EXPECT_FALSE(report["S"].is_null());
   // Every target was planned: straight, planned or unreachable.
   const auto& approach = report["approach"];
   EXPECT_EQ(approach["straight"].get<int>() + approach["planned"].get<int>() +
@@ -90,7 +101,7 @@ TEST(EvaluateShelf, PlannedApproachesReachWhatStraightOnesCannot) {
   EXPECT_EQ(straight["approach"]["straight"], straight["counts"]["filtered_targets"]);
   EXPECT_GT(planned["approach"]["planned"].get<int>(), 0);
   EXPECT_GT(planned["counts"]["success"].get<int>(), 2 * straight["counts"]["success"].get<int>());
-  EXPECT_GT(planned["metrics"]["S"].get<double>(), straight["metrics"]["S"].get<double>());
+  EXPECT_GT(planned["S"].get<double>(), straight["S"].get<double>());
 }
 
 TEST(EvaluateBadInput, ExampleTakesNoFiles) {

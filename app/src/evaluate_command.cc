@@ -1,15 +1,17 @@
 #include <cstdio>
+#include <iterator>
 #include <memory>
-#include <sstream>
 
 #include "commands.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/reference.h"
 #include "ge/pipeline/evaluation.h"
+#include "ge/pipeline/run_json.h"
 #include "ge/sim/convex_decomposition.h"
 #include "ge/store/store.h"
 #include "output.h"
 #include "run_options.h"
+#include "run_report.h"
 
 namespace ge::app {
 namespace {
@@ -23,52 +25,31 @@ struct EvaluateOptions : RunOptions {
   std::string approach;  // "" : the task's planning.enabled
 };
 
-nlohmann::ordered_json Optional(const std::optional<double>& x) {
-  return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json(nullptr);
-}
-
 struct Scored {
-  std::string gripper;
   pipeline::Evaluation evaluation;
+  RunRow row;  // names the gripper
 };
 
+// The per-run object of every report, with what only evaluate knows: the part, the
+// settings, the thresholds, the approach and the timings.
 nlohmann::ordered_json ReportJson(const TaskSpec& task, const Scored& s,
                                   const nlohmann::ordered_json& settings) {
-  const metrics::GripperMetrics& m = s.evaluation.metrics;
-  const metrics::MetricCounts& c = m.counts;
-  nlohmann::ordered_json counts = CountsJson(s.evaluation.databases);
-  counts["episodes"] = s.evaluation.episodes.size();
-  counts["success"] = c.num_success;
-  counts["interference"] = c.num_interference;
-  counts["failure"] = c.num_failure;
-  counts["unstable"] = c.num_unstable;
-  nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
-  for (const auto& [reason, n] : c.by_reason) reasons[std::string(ToString(reason))] = n;
-  counts["failure_reasons"] = reasons;
-  const double episodes = static_cast<double>(s.evaluation.episodes.size());
-  nlohmann::ordered_json object = ObjectJson(task.object);
-  object["collision_geometry"] = s.evaluation.object_geometry;
-  nlohmann::ordered_json scene = settings;  // with how the map was simulated
-  if (!s.evaluation.map_geometry.empty()) scene["map"]["simulated_as"] = s.evaluation.map_geometry;
-  return {{"task", task.name},
-          {"gripper", s.gripper},
-          {"object", object},
-          {"settings", scene},
-          {"thresholds",
-           {{"w_min", task.thresholds.w_min},
-            {"i_max", task.thresholds.i_max},
-            {"translation_weight", task.thresholds.translation_weight},
-            {"rotation_weight", task.thresholds.rotation_weight}}},
-          {"counts", counts},
-          {"metrics",
-           {{"S", Optional(m.success_ratio)},
-            {"C", Optional(m.coverage)},
-            {"W", Optional(m.wrench)},
-            {"W20", Optional(m.wrench_top20)}}},
-          {"unstable_share", episodes > 0 ? c.num_unstable / episodes : 0.0},
-          {"simulated_steps", s.evaluation.simulated_steps},
-          {"approach", ApproachJson(s.evaluation.approach)},
-          {"timings_s", s.evaluation.seconds}};
+  const pipeline::Evaluation& e = s.evaluation;
+  nlohmann::ordered_json report = RunJson(s.row);
+  report["object"] = ObjectJson(task.object);
+  report["object"]["collision_geometry"] = e.object_geometry;
+  report["settings"] = settings;  // with how the map was simulated
+  if (!e.map_geometry.empty()) report["settings"]["map"]["simulated_as"] = e.map_geometry;
+  report["thresholds"] = {{"w_min", task.thresholds.w_min},
+                          {"i_max", task.thresholds.i_max},
+                          {"translation_weight", task.thresholds.translation_weight},
+                          {"rotation_weight", task.thresholds.rotation_weight}};
+  const double episodes = static_cast<double>(e.episodes.size());
+  report["unstable_share"] = episodes > 0 ? e.metrics.counts.num_unstable / episodes : 0.0;
+  report["simulated_steps"] = e.simulated_steps;
+  report["approach"] = pipeline::ApproachJson(e.approach);
+  report["timings_s"] = e.seconds;
+  return report;
 }
 
 std::string Cell(const std::optional<double>& x, const char* format) {
@@ -77,29 +58,6 @@ std::string Cell(const std::optional<double>& x, const char* format) {
   std::snprintf(buffer, sizeof buffer, format, *x);
   return buffer;
 }
-
-std::string CsvRow(const TaskSpec& task, const Scored& s, std::uint64_t seed) {
-  const metrics::GripperMetrics& m = s.evaluation.metrics;
-  const metrics::MetricCounts& c = m.counts;
-  auto num = [](const std::optional<double>& x) {
-    if (!x) return std::string();
-    std::ostringstream out;
-    out.precision(17);
-    out << *x;
-    return out.str();
-  };
-  std::ostringstream row;
-  row << task.name << "," << s.gripper << "," << seed << "," << num(m.success_ratio) << ","
-      << num(m.coverage) << "," << num(m.wrench) << "," << num(m.wrench_top20) << ","
-      << s.evaluation.databases.filtered_samples.size() << "," << c.num_filtered_targets << ","
-      << c.num_success << "," << c.num_interference << "," << c.num_failure << "," << c.num_unstable
-      << "\n";
-  return row.str();
-}
-
-constexpr char kCsvHeader[] =
-    "task,gripper,seed,S,C,W,W20,filtered_samples,filtered_targets,success,interference,"
-    "failure,unstable\n";
 
 void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::uint64_t seed) {
   std::printf("%s, seed %llu, %lld samples per gripper\n", task.name.c_str(),
@@ -115,7 +73,7 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
   for (const Scored& s : scored) {
     const metrics::GripperMetrics& m = s.evaluation.metrics;
     const metrics::MetricCounts& c = m.counts;
-    std::printf("%-20s %6s %6s %8s %8s %8lld %8lld %8lld %8lld %8lld\n", s.gripper.c_str(),
+    std::printf("%-20s %6s %6s %8s %8s %8lld %8lld %8lld %8lld %8lld\n", s.row.gripper.c_str(),
                 Cell(m.success_ratio, "%.3f").c_str(), Cell(m.coverage, "%.3f").c_str(),
                 Cell(m.wrench, "%.4f").c_str(), Cell(m.wrench_top20, "%.4f").c_str(),
                 static_cast<long long>(c.num_filtered_targets),
@@ -127,13 +85,15 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
     std::printf(
         "%-20s approach: %lld straight, %lld planned, %lld unreachable; planning %.2f ms "
         "median, %.2f ms p90 per target, %.1f %% of the time\n",
-        s.gripper.c_str(), static_cast<long long>(a.straight), static_cast<long long>(a.planned),
-        static_cast<long long>(a.unreachable), 1e3 * a.median_seconds, 1e3 * a.p90_seconds,
-        100 * a.share);
+        s.row.gripper.c_str(), static_cast<long long>(a.straight),
+        static_cast<long long>(a.planned), static_cast<long long>(a.unreachable),
+        1e3 * a.median_seconds, 1e3 * a.p90_seconds, 100 * a.share);
   }
 }
 
-void RunEvaluate(const EvaluateOptions& options) {
+// The task the options name, with --samples and --approach applied. Throws InputError for
+// options that do not go together.
+TaskSpec LoadEvaluateTask(const EvaluateOptions& options) {
   const bool example = options.example || options.example_scan;
   if (options.example && options.example_scan) {
     ThrowInputError({"command line"}, "give one of --example and --example-scan");
@@ -161,6 +121,33 @@ void RunEvaluate(const EvaluateOptions& options) {
   }
   // --approach is given: it overrides the task's planning.enabled.
   if (!options.approach.empty()) task.planning.enabled = options.approach == "planned";
+  return task;
+}
+
+// metrics.csv keeps the few counts it always had; runs.csv has them all.
+constexpr const char* kMetricsCsvCounts[] = {"filtered_samples", "filtered_targets", "success",
+                                             "interference",     "failure",          "unstable"};
+
+void WriteReports(const std::filesystem::path& dir, const TaskSpec& task,
+                  const std::vector<Scored>& scored, const nlohmann::ordered_json& settings) {
+  nlohmann::ordered_json reports = nlohmann::ordered_json::array();
+  std::vector<RunRow> rows;
+  for (const Scored& s : scored) {
+    reports.push_back(ReportJson(task, s, settings));
+    rows.push_back(s.row);
+  }
+  WriteFileAtomically(dir / "metrics.csv",
+                      RunsCsv(rows, {std::begin(kMetricsCsvCounts), std::end(kMetricsCsvCounts)}));
+  WriteFileAtomically(dir / "runs.csv", RunsCsv(rows));
+  // The report goes last: its presence says the run is complete.
+  WriteFileAtomically(dir / "report.json",
+                      (scored.size() == 1 ? reports[0] : reports).dump(2) + "\n");
+  std::printf("-> %s\n", (dir / "report.json").c_str());
+}
+
+void RunEvaluate(const EvaluateOptions& options) {
+  const TaskSpec task = LoadEvaluateTask(options);
+  const bool example = options.example || options.example_scan;
   const std::vector<GripperDesign> grippers =
       example ? ReferenceGrippers() : std::vector<GripperDesign>{LoadGripperFile(options.gripper)};
   const std::uint64_t seed = options.Seed(task);
@@ -172,7 +159,7 @@ void RunEvaluate(const EvaluateOptions& options) {
   nlohmann::ordered_json settings = SamplingSettingsJson(options, task, seed);
   settings["threads"] = eval.threads;
   settings["approach"] = task.planning.enabled ? "planned" : "straight";
-  settings["simulation"] = SimulationJson(task.simulation, eval.wrench);
+  settings["simulation"] = pipeline::SimulationJson(task.simulation, eval.wrench);
 
   std::unique_ptr<store::Store> db;
   const std::filesystem::path dir(options.out);
@@ -186,22 +173,15 @@ void RunEvaluate(const EvaluateOptions& options) {
         db ? db->BeginRun({"evaluate", example ? "built-in" : options.task,
                            example ? "built-in" : options.gripper, seed, settings.dump()})
            : 0;
-    scored.push_back({gripper.name, pipeline::Evaluate(task, gripper, eval, db.get(), run)});
-    if (db) db->FinishRun(run, RunSummaryJson(scored.back().evaluation).dump());
+    pipeline::Evaluation e = pipeline::Evaluate(task, gripper, eval, db.get(), run);
+    const nlohmann::ordered_json summary = pipeline::RunSummaryJson(e);
+    if (db) db->FinishRun(run, summary.dump());
+    RunRow row = MakeRunRow(task.name, gripper.name, seed, e.metrics,
+                            static_cast<std::int64_t>(e.episodes.size()), summary.at("counts"));
+    scored.push_back({std::move(e), std::move(row)});
   }
   PrintTable(task, scored, seed);
-  if (!db) return;
-  nlohmann::ordered_json reports = nlohmann::ordered_json::array();
-  std::string csv = kCsvHeader;
-  for (const Scored& s : scored) {
-    reports.push_back(ReportJson(task, s, settings));
-    csv += CsvRow(task, s, seed);
-  }
-  WriteFileAtomically(dir / "metrics.csv", csv);
-  // The report goes last: its presence says the run is complete.
-  WriteFileAtomically(dir / "report.json",
-                      (scored.size() == 1 ? reports[0] : reports).dump(2) + "\n");
-  std::printf("-> %s\n", (dir / "report.json").c_str());
+  if (db) WriteReports(dir, task, scored, settings);
 }
 
 }  // namespace

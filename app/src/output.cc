@@ -1,6 +1,5 @@
 #include "output.h"
 
-#include <cstdio>
 #include <fstream>
 
 #include "ge/core/error.h"
@@ -32,12 +31,6 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& t
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   }
   std::filesystem::rename(tmp, path);
-}
-
-std::string Hex64(std::uint64_t value) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
-  return buffer;
 }
 
 }  // namespace ge::app

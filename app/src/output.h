@@ -13,7 +13,4 @@ void PrepareOutputDir(const std::filesystem::path& dir, const std::string& marke
 /// Writes the file whole or not at all: a temporary beside it, then a rename.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
-/// A 64-bit value as 16 hex digits (JSON numbers lose precision past 2^53).
-std::string Hex64(std::uint64_t value);
-
 }  // namespace ge::app

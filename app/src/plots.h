@@ -9,15 +9,13 @@
 #include <vector>
 
 #include "ge/metrics/gripper_metrics.h"
+#include "ge/metrics/study_statistics.h"
 
 namespace ge::app {
 
 /// One repeated run (seed) of a gripper on a task. A metric is nullopt when undefined in
 /// that run (no targets, no successes).
-struct RepeatPoint {
-  std::uint64_t seed{0};
-  std::optional<double> S, C, W, W20;
-};
+using RepeatPoint = metrics::SeedMetrics;
 
 /// A gripper's results on one task, over its seeds. A Spread is nullopt when the metric was
 /// undefined in every run; otherwise its n says in how many runs it was defined.

@@ -8,14 +8,14 @@
 #include <string>
 #include <thread>
 
-#include "ge/pipeline/evaluation.h"
+#include "ge/pipeline/study.h"
 
 namespace ge::app {
 
 /// Progress of a study on stderr: a bar redrawn in place on a terminal, a plain line every
 /// `line_period` otherwise, or nothing. Shows the evaluation and the study done/total,
 /// episodes per second and the time left for both.
-class ProgressDisplay {
+class ProgressDisplay : public pipeline::StudyProgress {
  public:
   enum class Mode { kBar, kLines, kQuiet };
   /// kBar when `stream` is a terminal, else kLines; kQuiet when `quiet`.
@@ -25,14 +25,12 @@ class ProgressDisplay {
                   std::chrono::milliseconds line_period = std::chrono::seconds(10));
   ProgressDisplay(const ProgressDisplay&) = delete;
   ProgressDisplay& operator=(const ProgressDisplay&) = delete;
-  ~ProgressDisplay();
+  ~ProgressDisplay() override;
 
-  void Begin(std::int64_t evaluations);
-  /// An evaluation found complete in the store.
-  void Skip();
-  /// Returns the counters the evaluation updates.
-  pipeline::Progress* StartEvaluation(const std::string& label);
-  void EndEvaluation();
+  void Begin(std::int64_t evaluations) override;
+  void Skip() override;
+  pipeline::Progress* StartEvaluation(const std::string& label) override;
+  void EndEvaluation() override;
 
   /// The status text at `now` (public for the tests).
   std::string Line(std::chrono::steady_clock::time_point now) const;

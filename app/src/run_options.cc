@@ -1,7 +1,11 @@
 #include "run_options.h"
 
+#include <cstdio>
+
+#include "ge/core/error.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/parallel.h"
+#include "ge/pipeline/run_json.h"
 #include "ge/scene_capture/scene_capture.h"
 #include "ge/sim/convex_decomposition.h"
 
@@ -38,14 +42,6 @@ TaskSpec RunOptions::LoadTask() const {
 
 void ResolveTaskMap(TaskSpec* task) { scene::ResolveMap(task, sim::DefaultCacheDir()); }
 
-nlohmann::ordered_json MapJson(const OccupancyMap& map) {
-  if (map.empty()) return nullptr;
-  return {{"source", map.source},
-          {"resolution_m", map.resolution},
-          {"occupied_voxels", map.VoxelCount()},
-          {"cells", map.cells.size()}};
-}
-
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
                                             std::uint64_t seed) {
   const Eigen::Vector3d& a = task.approach.direction;
@@ -59,7 +55,7 @@ nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const Tas
           {"cone_deg", task.approach.cone_angle * 180 / M_PI},
           {"filter_distance_m", task.filter.distance},
           {"filter_angle_deg", task.filter.angle * 180 / M_PI},
-          {"map", MapJson(task.environment.map)}};
+          {"map", pipeline::MapJson(task.environment.map)}};
 }
 
 nlohmann::ordered_json ObjectJson(const ObjectModel& object) {
@@ -77,66 +73,17 @@ nlohmann::ordered_json ObjectJson(const ObjectModel& object) {
             {"flipped_inside_out", r.flipped_inside_out}}}};
 }
 
-nlohmann::ordered_json CountsJson(const pipeline::GraspDatabases& db) {
-  const grasp::SamplerCounts& c = db.sampler;
-  return {{"draws", c.draws},
-          {"rejected_no_exit", c.no_exit},
-          {"rejected_not_opposed", c.not_opposed},
-          {"rejected_too_wide", c.too_wide},
-          {"cone_rejected", c.outside_cone},
-          {"samples", db.samples.size()},
-          {"targets", db.targets.size()},
-          {"filtered_samples", db.filtered_samples.size()},
-          {"filtered_targets", db.filtered_targets.size()}};
-}
-
-nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w) {
-  return {{"engine", "Bullet 3.24, single precision"},
-          {"time_step_s", p.time_step},
-          {"solver_iterations", p.solver_iterations},
-          {"approach_distance_m", p.approach_distance},
-          {"approach_speed_m_s", p.approach_speed},
-          {"settle_time_s", p.settle_time},
-          {"lift_height_m", p.lift_height},
-          {"hold_time_s", p.hold_time},
-          {"shake", p.shake},
-          {"max_time_s", p.max_time},
-          {"slip_limit_m", p.slip_limit},
-          {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
-          {"contact_threshold_m", p.contact_threshold},
-          {"jaws", "held by their guides: they slide, never turn"},
-          {"convergence_check",
-           "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
-           "c, 140 targets each): 130 and 133 of 140 verdicts the same, successes 99/100 and "
-           "105/109"},
-          {"wrench_model",
-           "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
-           "hold's last 0.1 s), " +
-               std::to_string(w.cone_edges) +
-               "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
-               "distance)"}};
-}
-
-nlohmann::ordered_json ApproachJson(const pipeline::ApproachSummary& a) {
-  return {{"straight", a.straight},
-          {"planned", a.planned},
-          {"unreachable", a.unreachable},
-          {"planning_time_per_target_s", {{"median", a.median_seconds}, {"p90", a.p90_seconds}}},
-          {"planning_share_of_time", a.share}};
-}
-
-nlohmann::ordered_json RunSummaryJson(const pipeline::Evaluation& e) {
-  nlohmann::ordered_json counts = CountsJson(e.databases);
-  counts["sampler_exhausted"] = e.databases.sampler_exhausted;
-  counts["straight"] = e.approach.straight;
-  counts["planned"] = e.approach.planned;
-  return {{"counts", counts},
-          {"approach", ApproachJson(e.approach)},
-          {"collision_geometry", e.object_geometry},
-          {"map_geometry", e.map_geometry},
-          {"resumed_episodes", e.resumed_episodes},
-          {"simulated_steps", e.simulated_steps},
-          {"timings_s", e.seconds}};
+pipeline::Shard ParseShard(const std::string& text) {
+  pipeline::Shard shard;
+  char slash = 0;
+  char rest = 0;
+  const int read = std::sscanf(text.c_str(), "%d%c%d%c", &shard.index, &slash, &shard.count, &rest);
+  if (read != 3 || slash != '/' || shard.count < 1 || shard.index < 1 ||
+      shard.index > shard.count) {
+    ThrowInputError({"command line"},
+                    "--shard (" + text + ") must be K/N with 1 <= K <= N, e.g. 1/4");
+  }
+  return shard;
 }
 
 }  // namespace ge::app

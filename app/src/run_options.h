@@ -7,9 +7,7 @@
 
 #include "ge/core/gripper.h"
 #include "ge/core/task_spec.h"
-#include "ge/metrics/wrench_quality.h"
-#include "ge/pipeline/evaluation.h"
-#include "ge/pipeline/sampling.h"
+#include "ge/pipeline/study.h"
 
 namespace ge::app {
 
@@ -39,18 +37,10 @@ void ResolveTaskMap(TaskSpec* task);
 /// The settings of the grasp databases, as they go into every report.
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
                                             std::uint64_t seed);
-/// The scanned map of a task's environment (null for none): its source, resolution and
-/// occupied voxels.
-nlohmann::ordered_json MapJson(const OccupancyMap& map);
 /// The part and how its mesh was read.
 nlohmann::ordered_json ObjectJson(const ObjectModel& object);
-/// The counts of every grasp database and of the sampler's draws.
-nlohmann::ordered_json CountsJson(const pipeline::GraspDatabases& db);
-/// The simulation settings and the models behind the verdicts, for the reports.
-nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w);
-/// Straight / planned / unreachable counts and the planning time.
-nlohmann::ordered_json ApproachJson(const pipeline::ApproachSummary& a);
-/// What a finished evaluation found beyond its stored rows (the store's run summary).
-nlohmann::ordered_json RunSummaryJson(const pipeline::Evaluation& e);
+
+/// Parses --shard's "K/N" (1 <= K <= N); throws InputError naming the option and the value.
+pipeline::Shard ParseShard(const std::string& text);
 
 }  // namespace ge::app

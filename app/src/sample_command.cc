@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "ge/core/gripper_file.h"
+#include "ge/pipeline/run_json.h"
 #include "ge/pipeline/sampling.h"
 #include "ge/store/store.h"
 #include "output.h"
@@ -24,19 +25,20 @@ void RunSample(const RunOptions& options) {
       db->BeginRun({"sample", options.task, options.gripper, seed, settings.dump()});
   const pipeline::GraspDatabases grasps =
       pipeline::BuildGraspDatabases(task, gripper, seed, options.Threads(), db.get(), run);
-  db->FinishRun(run, nlohmann::ordered_json{{"counts", CountsJson(grasps)}}.dump());
+  db->FinishRun(run, nlohmann::ordered_json{{"counts", pipeline::CountsJson(grasps)}}.dump());
 
   nlohmann::ordered_json summary;
   summary["task"] = task.name;
   summary["gripper"] = gripper.name;
   summary["object"] = ObjectJson(task.object);
   summary["settings"] = settings;
-  summary["counts"] = CountsJson(grasps);
+  summary["counts"] = pipeline::CountsJson(grasps);
   summary["sampler_exhausted"] = grasps.sampler_exhausted;
-  summary["digests"] = {{"samples", Hex64(pipeline::Digest(grasps.samples))},
-                        {"targets", Hex64(pipeline::Digest(grasps.targets))},
-                        {"filtered_samples", Hex64(pipeline::Digest(grasps.filtered_samples))},
-                        {"filtered_targets", Hex64(pipeline::Digest(grasps.filtered_targets))}};
+  summary["digests"] = {
+      {"samples", pipeline::Hex64(pipeline::Digest(grasps.samples))},
+      {"targets", pipeline::Hex64(pipeline::Digest(grasps.targets))},
+      {"filtered_samples", pipeline::Hex64(pipeline::Digest(grasps.filtered_samples))},
+      {"filtered_targets", pipeline::Hex64(pipeline::Digest(grasps.filtered_targets))}};
   // Timings go last and alone: everything above is a pure function of inputs and seed.
   summary["timings_s"] = grasps.seconds;
   WriteFileAtomically(dir / "summary.json", summary.dump(2) + "\n");

@@ -7,10 +7,10 @@
 #include "commands.h"
 #include "ge/core/error.h"
 #include "ge/core/parallel.h"
+#include "ge/pipeline/study.h"
 #include "ge/sim/convex_decomposition.h"
 #include "progress.h"
 #include "run_options.h"
-#include "study.h"
 #include "study_report.h"
 
 namespace ge::app {
@@ -67,25 +67,25 @@ void Report(const store::Store& db, const fs::path& dir) {
 }
 
 void RunStudyCommand(const StudyOptions& options) {
-  const Shard shard = ParseShard(options.shard);
+  const pipeline::Shard shard = ParseShard(options.shard);
   StudySpec study = LoadStudyFile(options.study_file);
   for (TaskSpec& task : study.tasks) ResolveTaskMap(&task);
-  const nlohmann::ordered_json identity = StudyIdentity(study);
+  const nlohmann::ordered_json identity = pipeline::StudyIdentity(study);
   const fs::path dir = MakeOutputDir(options.out);
   std::unique_ptr<store::Store> db = store::Store::Open(StorePath(dir));
-  ClaimStore(db.get(), StorePath(dir), identity);
+  pipeline::ClaimStore(db.get(), StorePath(dir), identity);
 
   InstallStopHandlers();
-  StudyRunOptions run;
+  pipeline::StudyRunOptions run;
   run.threads = options.threads > 0 ? options.threads : HardwareThreads();
   run.shard = shard;
   run.stop = &g_stop;
   run.cache_dir = sim::DefaultCacheDir();
-  StudyRunOutcome outcome;
+  pipeline::StudyRunOutcome outcome;
   {
     ProgressDisplay progress(ProgressDisplay::ModeFor(stderr, options.quiet), stderr);
     run.progress = &progress;
-    outcome = RunStudy(study, db.get(), run);
+    outcome = pipeline::RunStudy(study, db.get(), run);
   }
   if (outcome.interrupted) {
     std::fprintf(stderr,
@@ -134,7 +134,7 @@ void RunMerge(const MergeOptions& options) {
   }
   const fs::path dir = MakeOutputDir(options.out);
   std::unique_ptr<store::Store> db = store::Store::Open(StorePath(dir));
-  ClaimStore(db.get(), StorePath(dir), nlohmann::ordered_json::parse(*identity));
+  pipeline::ClaimStore(db.get(), StorePath(dir), nlohmann::ordered_json::parse(*identity));
   std::vector<store::RunInfo> present;
   for (const store::RunRecord& r : db->Runs()) {
     if (r.status == store::RunStatus::kComplete) present.push_back(r.info);
@@ -142,7 +142,7 @@ void RunMerge(const MergeOptions& options) {
   int copied = 0;
   for (const auto& [path, r] : runs) {
     const bool have = std::any_of(present.begin(), present.end(), [&](const store::RunInfo& p) {
-      return SameEvaluation(p, r.info);
+      return pipeline::SameEvaluation(p, r.info);
     });
     if (have) continue;
     db->CopyRun(path, r.id);

@@ -1,83 +1,134 @@
 #include "study_report.h"
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <tuple>
 
 #include "ge/core/error.h"
 #include "ge/metrics/gripper_metrics.h"
+#include "ge/metrics/study_statistics.h"
 #include "output.h"
+#include "run_report.h"
 
 namespace ge::app {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-// One complete evaluation, as recomputed from the store.
-struct RunResult {
-  std::string task;
-  std::string gripper;
-  std::uint64_t seed{0};
-  metrics::GripperMetrics metrics;
-  std::vector<std::pair<std::string, double>> counts;  // in column order
-  Json map;                                            // the task's scanned map, or null
+constexpr char kSeparabilityDefinition[] =
+    "per pair of grippers, |mean_a - mean_b| over the pooled standard deviation "
+    "sqrt((sd_a^2 + sd_b^2) / 2), per metric; SCW: the same in (S, C, W) with each "
+    "metric scaled to the task's best mean, over the RMS pooled spread; null when the "
+    "spread is 0 or a metric is undefined";
+
+// The study as its store's identity names it.
+struct StudyLayout {
+  Json identity;
+  std::vector<std::string> tasks;
+  std::vector<std::string> grippers;
+  std::vector<std::uint64_t> seeds;
 };
+
+// One complete evaluation of the study, as recomputed from the store.
+struct StoredRun {
+  RunRow row;
+  Json map;  // the task's scanned map, or null
+};
+
+// A gripper's runs of one task, over their seeds.
+struct GripperResult {
+  GripperSummary summary;  // what the plots and the table show
+  metrics::SeedStatistics statistics;
+  std::vector<std::string> count_names;
+};
+
+StudyLayout ReadLayout(const store::Store& db, const std::string& store_path) {
+  const std::optional<std::string> held = db.Meta("study");
+  if (!held) ThrowInputError({store_path}, "holds no study (was it written by `study`?)");
+  StudyLayout layout;
+  layout.identity = Json::parse(*held);
+  for (const Json& t : layout.identity.at("tasks")) layout.tasks.push_back(t.at("name"));
+  for (const Json& g : layout.identity.at("grippers")) layout.grippers.push_back(g.at("name"));
+  layout.seeds = layout.identity.at("seeds").get<std::vector<std::uint64_t>>();
+  return layout;
+}
 
 std::int64_t StageCount(const std::vector<store::StageInfo>& stages, const std::string& name) {
   const store::StageInfo* stage = store::FindStage(stages, name);
   return stage ? stage->count : 0;
 }
 
-RunResult ReadRun(const store::Store& db, const store::RunRecord& record) {
-  RunResult r;
-  r.task = record.info.task_file;
-  r.gripper = record.info.gripper_file;
-  r.seed = record.info.seed;
-  r.map = Json::parse(record.info.settings_json).value("map", Json());
+StoredRun ReadRun(const store::Store& db, const store::RunRecord& record) {
   const std::vector<store::StageInfo> stages = db.Stages(record.id);
   const std::vector<EpisodeRecord> episodes = db.ReadEpisodes(record.id);
-  r.metrics = metrics::ComputeGripperMetrics(episodes, StageCount(stages, "filtered_targets"),
-                                             StageCount(stages, "filtered_samples"));
+  const metrics::GripperMetrics m = metrics::ComputeGripperMetrics(
+      episodes, StageCount(stages, "filtered_targets"), StageCount(stages, "filtered_samples"));
   // The sampler's counts live in the summary; the databases' in their stages.
   const Json summary = Json::parse(record.summary_json);
-  for (const auto& [name, value] : summary.at("counts").items()) {
-    if (value.is_number()) r.counts.emplace_back(name, value.get<double>());
-  }
-  const metrics::MetricCounts& c = r.metrics.counts;
-  r.counts.emplace_back("episodes", static_cast<double>(episodes.size()));
-  r.counts.emplace_back("success", c.num_success);
-  r.counts.emplace_back("interference", c.num_interference);
-  r.counts.emplace_back("failure", c.num_failure);
-  r.counts.emplace_back("unstable", c.num_unstable);
-  for (FailureReason reason : kAllFailureReasons) {
-    // The failure reasons proper: kNone and kUnstable are counted as outcomes above.
-    if (reason == FailureReason::kNone || reason == FailureReason::kUnstable) continue;
-    const auto it = c.by_reason.find(reason);
-    r.counts.emplace_back(std::string(ToString(reason)),
-                          it != c.by_reason.end() ? static_cast<double>(it->second) : 0.0);
-  }
-  return r;
+  return {MakeRunRow(record.info.task_file, record.info.gripper_file, record.info.seed, m,
+                     static_cast<std::int64_t>(episodes.size()), summary.at("counts")),
+          Json::parse(record.info.settings_json).value("map", Json())};
 }
 
-std::optional<metrics::Spread> SpreadOf(const std::vector<std::optional<double>>& values) {
-  std::vector<double> defined;
-  for (const auto& v : values) {
-    if (v) defined.push_back(*v);
+// The study's complete runs, task by task, gripper by gripper, seed by seed.
+std::vector<StoredRun> ReadRuns(const store::Store& db, const StudyLayout& layout) {
+  std::map<std::tuple<std::string, std::string, std::uint64_t>, StoredRun> by_key;
+  for (const store::RunRecord& record : db.Runs()) {
+    if (record.info.kind != "study" || record.status != store::RunStatus::kComplete) continue;
+    StoredRun run = ReadRun(db, record);
+    by_key.emplace(std::make_tuple(run.row.task, run.row.gripper, run.row.metrics.seed),
+                   std::move(run));
   }
-  if (defined.empty()) return std::nullopt;
-  return metrics::MeanAndSpread(defined);
+  std::vector<StoredRun> runs;
+  for (const std::string& task : layout.tasks) {
+    for (const std::string& gripper : layout.grippers) {
+      for (std::uint64_t seed : layout.seeds) {
+        const auto it = by_key.find({task, gripper, seed});
+        if (it != by_key.end()) runs.push_back(std::move(it->second));
+      }
+    }
+  }
+  return runs;
 }
 
-std::string Number(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", x);
-  return text;
+// `rows` holds one gripper's runs of one task, at least one.
+GripperResult SummarizeGripper(const std::vector<const RunRow*>& rows) {
+  std::vector<metrics::SeedMetrics> repeats;
+  std::vector<metrics::SeedResult> seeds;
+  for (const RunRow* row : rows) {
+    repeats.push_back(row->metrics);
+    metrics::SeedResult& seed = seeds.emplace_back();
+    seed.metrics = row->metrics;
+    for (const auto& [name, value] : row->counts) seed.counts.push_back(static_cast<double>(value));
+  }
+  GripperResult result;
+  result.statistics = metrics::SummarizeSeeds(seeds);
+  const metrics::SeedStatistics& s = result.statistics;
+  result.summary = {rows.front()->gripper, s.S, s.C, s.W, s.W20, std::move(repeats)};
+  for (const auto& [name, value] : rows.front()->counts) result.count_names.push_back(name);
+  return result;
 }
 
 std::string Cells(const std::optional<metrics::Spread>& s) {
-  return s ? Number(s->mean) + "," + Number(s->stddev) : ",";
+  return s ? CsvNumber(s->mean) + "," + CsvNumber(s->stddev) : ",";
+}
+
+std::string MetricsCsvHeader(const GripperResult& g) {
+  std::string header = "task,gripper,seeds,S_mean,S_sd,C_mean,C_sd,W_mean,W_sd,W20_mean,W20_sd";
+  for (const std::string& name : g.count_names) header += "," + name + "_mean," + name + "_sd";
+  return header + "\n";
+}
+
+std::string MetricsCsvRow(const std::string& task, const GripperResult& g) {
+  const metrics::SeedStatistics& s = g.statistics;
+  std::string row = task + "," + g.summary.gripper + "," + std::to_string(s.seeds) + "," +
+                    Cells(s.S) + "," + Cells(s.C) + "," + Cells(s.W) + "," + Cells(s.W20);
+  for (const metrics::Spread& count : s.counts) {
+    row += "," + CsvNumber(count.mean) + "," + CsvNumber(count.stddev);
+  }
+  return row + "\n";
 }
 
 Json SpreadJson(const std::optional<metrics::Spread>& s) {
@@ -85,174 +136,66 @@ Json SpreadJson(const std::optional<metrics::Spread>& s) {
   return {{"mean", s->mean}, {"sd", s->stddev}, {"n", s->n}};
 }
 
-Json Optional(const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); }
-
-// Distance between two grippers' means over their pooled spread: per metric, and in
-// (S, C, W) with each metric scaled to the task's best mean.
-Json Separability(const TaskSummary& task) {
-  using Member = std::optional<metrics::Spread> GripperSummary::*;
-  const Member members[] = {&GripperSummary::S, &GripperSummary::C, &GripperSummary::W};
-  const char* names[] = {"S", "C", "W"};
-  double best[3] = {0, 0, 0};
-  for (const GripperSummary& g : task.grippers) {
-    for (int m = 0; m < 3; ++m) {
-      if (g.*members[m]) best[m] = std::max(best[m], (g.*members[m])->mean);
-    }
+Json GripperJson(const GripperResult& g) {
+  const metrics::SeedStatistics& s = g.statistics;
+  Json counts = Json::object();
+  for (std::size_t i = 0; i < s.counts.size(); ++i) {
+    counts[g.count_names[i]] = {{"mean", s.counts[i].mean}, {"sd", s.counts[i].stddev}};
   }
-  Json pairs = Json::array();
-  for (std::size_t a = 0; a < task.grippers.size(); ++a) {
-    for (std::size_t b = a + 1; b < task.grippers.size(); ++b) {
-      Json pair = {{"a", task.grippers[a].gripper}, {"b", task.grippers[b].gripper}};
-      double distance_sq = 0, variance = 0;
-      int dims = 0;
-      for (int m = 0; m < 3; ++m) {
-        const auto& x = task.grippers[a].*members[m];
-        const auto& y = task.grippers[b].*members[m];
-        if (!x || !y) {
-          pair[names[m]] = nullptr;
-          continue;
-        }
-        const double pooled = std::sqrt((x->stddev * x->stddev + y->stddev * y->stddev) / 2);
-        const double gap = std::abs(x->mean - y->mean);
-        pair[names[m]] = pooled > 0 ? Json(gap / pooled) : Json(nullptr);
-        if (best[m] > 0) {
-          distance_sq += gap * gap / (best[m] * best[m]);
-          variance += pooled * pooled / (best[m] * best[m]);
-          ++dims;
-        }
-      }
-      pair["SCW"] = dims > 0 && variance > 0 ? Json(std::sqrt(distance_sq / (variance / dims)))
-                                             : Json(nullptr);
-      pairs.push_back(pair);
-    }
-  }
-  return pairs;
+  return {{"gripper", g.summary.gripper},
+          {"seeds", s.seeds},
+          {"S", SpreadJson(s.S)},
+          {"C", SpreadJson(s.C)},
+          {"W", SpreadJson(s.W)},
+          {"W20", SpreadJson(s.W20)},
+          {"counts", counts}};
 }
 
-}  // namespace
-
-StudyReport WriteStudyReports(const store::Store& db, const std::string& store_path,
-                              const std::filesystem::path& dir) {
-  const std::optional<std::string> held = db.Meta("study");
-  if (!held) ThrowInputError({store_path}, "holds no study (was it written by `study`?)");
-  const Json identity = Json::parse(*held);
-  std::vector<std::string> tasks, grippers;
-  for (const Json& t : identity.at("tasks")) tasks.push_back(t.at("name"));
-  for (const Json& g : identity.at("grippers")) grippers.push_back(g.at("name"));
-  const std::vector<std::uint64_t> seeds = identity.at("seeds");
-
-  std::map<std::tuple<std::string, std::string, std::uint64_t>, RunResult> runs;
-  for (const store::RunRecord& record : db.Runs()) {
-    if (record.info.kind != "study" || record.status != store::RunStatus::kComplete) continue;
-    RunResult r = ReadRun(db, record);
-    runs.emplace(std::make_tuple(r.task, r.gripper, r.seed), std::move(r));
+Json TaskJson(const std::string& task, const Json& map,
+              const std::vector<GripperResult>& grippers) {
+  Json gripper_reports = Json::array();
+  std::vector<metrics::SeedStatistics> statistics;
+  for (const GripperResult& g : grippers) {
+    gripper_reports.push_back(GripperJson(g));
+    statistics.push_back(g.statistics);
   }
+  Json pairs = Json::array();
+  for (const metrics::PairSeparability& p : metrics::Separability(statistics)) {
+    pairs.push_back({{"a", grippers[p.a].summary.gripper},
+                     {"b", grippers[p.b].summary.gripper},
+                     {"S", JsonOrNull(p.S)},
+                     {"C", JsonOrNull(p.C)},
+                     {"W", JsonOrNull(p.W)},
+                     {"SCW", JsonOrNull(p.SCW)}});
+  }
+  return {{"task", task},
+          {"map", map},
+          {"grippers", gripper_reports},
+          {"separability", {{"definition", kSeparabilityDefinition}, {"pairs", pairs}}}};
+}
 
-  StudyReport report;
-  report.expected = static_cast<std::int64_t>(tasks.size() * grippers.size() * seeds.size());
-  std::string metrics_csv, runs_csv;
-  Json task_reports = Json::array();
-  Json run_reports = Json::array();
-  for (const std::string& task : tasks) {
-    TaskSummary summary{task, {}};
-    Json gripper_reports = Json::array();
-    Json map;  // the same in every run of the task: the study's identity holds its digest
-    for (const std::string& gripper : grippers) {
-      GripperSummary g{gripper, {}, {}, {}, {}, {}};
-      std::vector<std::optional<double>> s, c, w, w20;
-      std::vector<std::pair<std::string, std::vector<double>>> counts;
-      for (std::uint64_t seed : seeds) {
-        const auto it = runs.find({task, gripper, seed});
-        if (it == runs.end()) continue;
-        const RunResult& r = it->second;
-        map = r.map;
-        const metrics::GripperMetrics& m = r.metrics;
-        g.repeats.push_back({seed, m.success_ratio, m.coverage, m.wrench, m.wrench_top20});
-        s.push_back(m.success_ratio);
-        c.push_back(m.coverage);
-        w.push_back(m.wrench);
-        w20.push_back(m.wrench_top20);
-        if (counts.empty()) {
-          for (const auto& [name, value] : r.counts) counts.push_back({name, {}});
-        }
-        for (std::size_t i = 0; i < r.counts.size(); ++i)
-          counts[i].second.push_back(r.counts[i].second);
-
-        if (runs_csv.empty()) {
-          runs_csv = "task,gripper,seed,S,C,W,W20";
-          for (const auto& [name, value] : r.counts) runs_csv += "," + name;
-          runs_csv += "\n";
-        }
-        auto cell = [](const std::optional<double>& x) { return x ? Number(*x) : std::string(); };
-        runs_csv += task + "," + gripper + "," + std::to_string(seed) + "," +
-                    cell(m.success_ratio) + "," + cell(m.coverage) + "," + cell(m.wrench) + "," +
-                    cell(m.wrench_top20);
-        Json run_counts = Json::object();
-        for (const auto& [name, value] : r.counts) {
-          runs_csv += "," + Number(value);
-          run_counts[name] = value;
-        }
-        runs_csv += "\n";
-        run_reports.push_back({{"task", task},
-                               {"gripper", gripper},
-                               {"seed", seed},
-                               {"S", Optional(m.success_ratio)},
-                               {"C", Optional(m.coverage)},
-                               {"W", Optional(m.wrench)},
-                               {"W20", Optional(m.wrench_top20)},
-                               {"counts", run_counts}});
-        ++report.present;
-      }
-      g.S = SpreadOf(s);
-      g.C = SpreadOf(c);
-      g.W = SpreadOf(w);
-      g.W20 = SpreadOf(w20);
-      if (g.repeats.empty()) continue;  // none of its evaluations is in the store
-
-      if (metrics_csv.empty()) {
-        metrics_csv = "task,gripper,seeds,S_mean,S_sd,C_mean,C_sd,W_mean,W_sd,W20_mean,W20_sd";
-        for (const auto& [name, values] : counts)
-          metrics_csv += "," + name + "_mean," + name + "_sd";
-        metrics_csv += "\n";
-      }
-      metrics_csv += task + "," + gripper + "," + std::to_string(g.repeats.size()) + "," +
-                     Cells(g.S) + "," + Cells(g.C) + "," + Cells(g.W) + "," + Cells(g.W20);
-      Json count_report = Json::object();
-      for (const auto& [name, values] : counts) {
-        const metrics::Spread spread = metrics::MeanAndSpread(values);
-        metrics_csv += "," + Number(spread.mean) + "," + Number(spread.stddev);
-        count_report[name] = {{"mean", spread.mean}, {"sd", spread.stddev}};
-      }
-      metrics_csv += "\n";
-      gripper_reports.push_back({{"gripper", gripper},
-                                 {"seeds", g.repeats.size()},
-                                 {"S", SpreadJson(g.S)},
-                                 {"C", SpreadJson(g.C)},
-                                 {"W", SpreadJson(g.W)},
-                                 {"W20", SpreadJson(g.W20)},
-                                 {"counts", count_report}});
-      summary.grippers.push_back(std::move(g));
+// The grippers' results on `task`, in the study's gripper order; those with no run are
+// left out.
+std::vector<GripperResult> SummarizeTask(const std::string& task, const StudyLayout& layout,
+                                         const std::vector<StoredRun>& runs) {
+  std::vector<GripperResult> grippers;
+  for (const std::string& gripper : layout.grippers) {
+    std::vector<const RunRow*> rows;
+    for (const StoredRun& run : runs) {
+      if (run.row.task == task && run.row.gripper == gripper) rows.push_back(&run.row);
     }
-    if (summary.grippers.empty()) continue;
-    task_reports.push_back(
-        {{"task", task},
-         {"map", map},
-         {"grippers", gripper_reports},
-         {"separability",
-          {{"definition",
-            "per pair of grippers, |mean_a - mean_b| over the pooled standard deviation "
-            "sqrt((sd_a^2 + sd_b^2) / 2), per metric; SCW: the same in (S, C, W) with each "
-            "metric scaled to the task's best mean, over the RMS pooled spread; null when the "
-            "spread is 0 or a metric is undefined"},
-           {"pairs", Separability(summary)}}}});
-    report.tasks.push_back(std::move(summary));
+    if (!rows.empty()) grippers.push_back(SummarizeGripper(rows));
   }
+  return grippers;
+}
 
+// Writes both plots of every task; returns their paths relative to `dir`.
+Json WritePlots(const std::vector<TaskSummary>& tasks, const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir / "plots", ec);
   if (ec) ThrowInputError({(dir / "plots").string()}, "cannot be created: " + ec.message());
   Json plots = Json::array();
-  for (const TaskSummary& task : report.tasks) {
+  for (const TaskSummary& task : tasks) {
     const std::filesystem::path bars = dir / "plots" / (task.task + ".png");
     const std::filesystem::path repeats = dir / "plots" / (task.task + "_repeats.png");
     WriteBarChart(task, bars);
@@ -260,14 +203,51 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
     plots.push_back(std::filesystem::relative(bars, dir).string());
     plots.push_back(std::filesystem::relative(repeats, dir).string());
   }
+  return plots;
+}
+
+}  // namespace
+
+StudyReport WriteStudyReports(const store::Store& db, const std::string& store_path,
+                              const std::filesystem::path& dir) {
+  const StudyLayout layout = ReadLayout(db, store_path);
+  const std::vector<StoredRun> runs = ReadRuns(db, layout);
+  StudyReport report;
+  report.expected =
+      static_cast<std::int64_t>(layout.tasks.size() * layout.grippers.size() * layout.seeds.size());
+  report.present = static_cast<std::int64_t>(runs.size());
+  std::vector<RunRow> rows;
+  Json run_reports = Json::array();
+  for (const StoredRun& run : runs) {
+    rows.push_back(run.row);
+    run_reports.push_back(RunJson(run.row));
+  }
+  std::string metrics_csv;
+  Json task_reports = Json::array();
+  for (const std::string& task : layout.tasks) {
+    const std::vector<GripperResult> grippers = SummarizeTask(task, layout, runs);
+    if (grippers.empty()) continue;
+    TaskSummary summary{task, {}};
+    for (const GripperResult& g : grippers) {
+      if (metrics_csv.empty()) metrics_csv = MetricsCsvHeader(g);
+      metrics_csv += MetricsCsvRow(task, g);
+      summary.grippers.push_back(g.summary);
+    }
+    // The map is the same in every run of the task: the study's identity holds its digest.
+    const auto first = std::find_if(runs.begin(), runs.end(),
+                                    [&](const StoredRun& run) { return run.row.task == task; });
+    task_reports.push_back(TaskJson(task, first->map, grippers));
+    report.tasks.push_back(std::move(summary));
+  }
+  const Json plots = WritePlots(report.tasks, dir);
   WriteFileAtomically(dir / "metrics.csv", metrics_csv);
-  WriteFileAtomically(dir / "runs.csv", runs_csv);
-  const Json out = {{"study", identity.at("name")},
+  WriteFileAtomically(dir / "runs.csv", RunsCsv(rows));
+  const Json out = {{"study", layout.identity.at("name")},
                     {"evaluations",
                      {{"expected", report.expected},
                       {"present", report.present},
                       {"complete", report.present == report.expected}}},
-                    {"identity", identity},
+                    {"identity", layout.identity},
                     {"tasks", task_reports},
                     {"runs", run_reports},
                     {"plots", plots}};

@@ -8,6 +8,8 @@
 
 #include "episode_writer.h"
 #include "ge/core/parallel.h"
+#include "ge/planning/approach_planner.h"
+#include "ge/sim/grasp_sim.h"
 #include "ge/store/store.h"
 #include "stopwatch.h"
 

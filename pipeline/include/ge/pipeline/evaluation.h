@@ -9,8 +9,6 @@
 #include "ge/metrics/gripper_metrics.h"
 #include "ge/metrics/wrench_quality.h"
 #include "ge/pipeline/sampling.h"
-#include "ge/planning/approach_planner.h"
-#include "ge/sim/grasp_sim.h"
 
 namespace ge::pipeline {
 

@@ -1,0 +1,31 @@
+#pragma once
+
+// The JSON a run records in the store (its settings and summary), which the reports repeat.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "ge/core/task_spec.h"
+#include "ge/metrics/wrench_quality.h"
+#include "ge/pipeline/evaluation.h"
+#include "ge/pipeline/sampling.h"
+
+namespace ge::pipeline {
+
+/// A 64-bit value as 16 hex digits (JSON numbers lose precision past 2^53).
+std::string Hex64(std::uint64_t value);
+
+/// The scanned map of a task's environment (null for none): its source, resolution and
+/// occupied voxels.
+nlohmann::ordered_json MapJson(const OccupancyMap& map);
+/// The counts of every grasp database and of the sampler's draws.
+nlohmann::ordered_json CountsJson(const GraspDatabases& db);
+/// The simulation settings and the models behind the verdicts.
+nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w);
+/// Straight / planned / unreachable counts and the planning time.
+nlohmann::ordered_json ApproachJson(const ApproachSummary& a);
+/// What a finished evaluation found beyond its stored rows (the store's run summary).
+nlohmann::ordered_json RunSummaryJson(const Evaluation& e);
+
+}  // namespace ge::pipeline

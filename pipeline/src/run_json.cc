@@ -1,0 +1,83 @@
+#include "ge/pipeline/run_json.h"
+
+#include <cstdio>
+
+namespace ge::pipeline {
+
+std::string Hex64(std::uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
+nlohmann::ordered_json MapJson(const OccupancyMap& map) {
+  if (map.empty()) return nullptr;
+  return {{"source", map.source},
+          {"resolution_m", map.resolution},
+          {"occupied_voxels", map.VoxelCount()},
+          {"cells", map.cells.size()}};
+}
+
+nlohmann::ordered_json CountsJson(const GraspDatabases& db) {
+  const grasp::SamplerCounts& c = db.sampler;
+  return {{"draws", c.draws},
+          {"rejected_no_exit", c.no_exit},
+          {"rejected_not_opposed", c.not_opposed},
+          {"rejected_too_wide", c.too_wide},
+          {"cone_rejected", c.outside_cone},
+          {"samples", db.samples.size()},
+          {"targets", db.targets.size()},
+          {"filtered_samples", db.filtered_samples.size()},
+          {"filtered_targets", db.filtered_targets.size()}};
+}
+
+nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w) {
+  return {{"engine", "Bullet 3.24, single precision"},
+          {"time_step_s", p.time_step},
+          {"solver_iterations", p.solver_iterations},
+          {"approach_distance_m", p.approach_distance},
+          {"approach_speed_m_s", p.approach_speed},
+          {"settle_time_s", p.settle_time},
+          {"lift_height_m", p.lift_height},
+          {"hold_time_s", p.hold_time},
+          {"shake", p.shake},
+          {"max_time_s", p.max_time},
+          {"slip_limit_m", p.slip_limit},
+          {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
+          {"contact_threshold_m", p.contact_threshold},
+          {"jaws", "held by their guides: they slide, never turn"},
+          {"convergence_check",
+           "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
+           "c, 140 targets each): 130 and 133 of 140 verdicts the same, successes 99/100 and "
+           "105/109"},
+          {"wrench_model",
+           "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
+           "hold's last 0.1 s), " +
+               std::to_string(w.cone_edges) +
+               "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
+               "distance)"}};
+}
+
+nlohmann::ordered_json ApproachJson(const ApproachSummary& a) {
+  return {{"straight", a.straight},
+          {"planned", a.planned},
+          {"unreachable", a.unreachable},
+          {"planning_time_per_target_s", {{"median", a.median_seconds}, {"p90", a.p90_seconds}}},
+          {"planning_share_of_time", a.share}};
+}
+
+nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
+  nlohmann::ordered_json counts = CountsJson(e.databases);
+  counts["sampler_exhausted"] = e.databases.sampler_exhausted;
+  counts["straight"] = e.approach.straight;
+  counts["planned"] = e.approach.planned;
+  return {{"counts", counts},
+          {"approach", ApproachJson(e.approach)},
+          {"collision_geometry", e.object_geometry},
+          {"map_geometry", e.map_geometry},
+          {"resumed_episodes", e.resumed_episodes},
+          {"simulated_steps", e.simulated_steps},
+          {"timings_s", e.seconds}};
+}
+
+}  // namespace ge::pipeline
