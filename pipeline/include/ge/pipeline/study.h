@@ -53,7 +53,7 @@ class StudyProgress {
   virtual void Begin(std::int64_t evaluations) = 0;
   /// An evaluation found complete in the store.
   virtual void Skip() = 0;
-  /// Returns the counters the evaluation updates (it may read them from other threads).
+  /// Returns the counters the evaluation's worker threads update, valid until EndEvaluation.
   virtual Progress* StartEvaluation(const std::string& label) = 0;
   virtual void EndEvaluation() = 0;
 };
