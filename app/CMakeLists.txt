@@ -4,8 +4,8 @@ add_library(ge_app STATIC
   src/evaluate_command.cc
   src/capture_command.cc
   src/study_command.cc
-  src/study.cc
   src/study_report.cc
+  src/run_report.cc
   src/progress.cc
   src/chart.cc
   src/plots.cc
@@ -21,7 +21,8 @@ target_compile_definitions(gripper-eval PRIVATE GE_VERSION="${PROJECT_VERSION}")
 # The binary lives at build/gripper-eval, as the README's commands use it.
 set_target_properties(gripper-eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-ge_add_test(ge_app_test test/plots_test.cc test/progress_test.cc test/study_test.cc)
+ge_add_test(ge_app_test test/plots_test.cc test/progress_test.cc test/run_options_test.cc
+  test/run_report_test.cc test/study_report_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_app_test PRIVATE ge_app opencv_core opencv_imgcodecs)
   target_include_directories(ge_app_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)

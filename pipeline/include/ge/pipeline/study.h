@@ -9,20 +9,16 @@
 #include <vector>
 
 #include "ge/core/study_spec.h"
+#include "ge/pipeline/evaluation.h"
 #include "ge/store/store.h"
 
-namespace ge::app {
-
-class ProgressDisplay;
+namespace ge::pipeline {
 
 /// Shard K of N: the study's evaluations whose index i satisfies i % N == K - 1.
 struct Shard {
   int index{1};  // 1 .. count
   int count{1};
 };
-
-/// Parses "K/N" (1 <= K <= N); throws InputError naming the option and the value.
-Shard ParseShard(const std::string& text);
 
 /// One evaluation of a study: indices into the spec's tasks and grippers, and a seed.
 struct StudyItem {
@@ -49,11 +45,24 @@ void ClaimStore(store::Store* db, const std::string& path, const nlohmann::order
 store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int threads);
 bool SameEvaluation(const store::RunInfo& a, const store::RunInfo& b);
 
+/// What RunStudy tells a progress display, from the calling thread, in the order
+/// Begin, then per evaluation Skip or StartEvaluation ... EndEvaluation.
+class StudyProgress {
+ public:
+  virtual ~StudyProgress() = default;
+  virtual void Begin(std::int64_t evaluations) = 0;
+  /// An evaluation found complete in the store.
+  virtual void Skip() = 0;
+  /// Returns the counters the evaluation's worker threads update, valid until EndEvaluation.
+  virtual Progress* StartEvaluation(const std::string& label) = 0;
+  virtual void EndEvaluation() = 0;
+};
+
 struct StudyRunOptions {
   int threads{1};
   Shard shard;
   const std::atomic<bool>* stop{nullptr};
-  ProgressDisplay* progress{nullptr};  // may be null
+  StudyProgress* progress{nullptr};  // may be null
   std::string cache_dir;
 };
 
@@ -68,4 +77,4 @@ struct StudyRunOutcome {
 /// holds unfinished. Each finished episode is committed as it ends.
 StudyRunOutcome RunStudy(const StudySpec& study, store::Store* db, const StudyRunOptions& options);
 
-}  // namespace ge::app
+}  // namespace ge::pipeline

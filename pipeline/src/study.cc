@@ -1,16 +1,14 @@
-#include "study.h"
+#include "ge/pipeline/study.h"
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 
 #include "ge/core/error.h"
 #include "ge/core/hash.h"
-#include "ge/pipeline/evaluation.h"
-#include "output.h"
-#include "progress.h"
-#include "run_options.h"
+#include "ge/pipeline/run_json.h"
 
-namespace ge::app {
+namespace ge::pipeline {
 namespace {
 
 std::uint64_t FileDigest(const std::string& path) {
@@ -21,20 +19,17 @@ std::uint64_t FileDigest(const std::string& path) {
   return h.value();
 }
 
-}  // namespace
-
-Shard ParseShard(const std::string& text) {
-  Shard shard;
-  char slash = 0;
-  char rest = 0;
-  const int read = std::sscanf(text.c_str(), "%d%c%d%c", &shard.index, &slash, &shard.count, &rest);
-  if (read != 3 || slash != '/' || shard.count < 1 || shard.index < 1 ||
-      shard.index > shard.count) {
-    ThrowInputError({"command line"},
-                    "--shard (" + text + ") must be K/N with 1 <= K <= N, e.g. 1/4");
+// The shard's share of the study's evaluations, in the study's order.
+std::vector<StudyItem> ShardItems(const StudySpec& study, const Shard& shard) {
+  std::vector<StudyItem> mine;
+  const std::vector<StudyItem> items = StudyItems(study);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (static_cast<int>(i % shard.count) == shard.index - 1) mine.push_back(items[i]);
   }
-  return shard;
+  return mine;
 }
+
+}  // namespace
 
 std::vector<StudyItem> StudyItems(const StudySpec& study) {
   std::vector<StudyItem> items;
@@ -101,7 +96,7 @@ store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int t
                                      {"seed", item.seed},
                                      {"num_samples", task.sampling.num_samples},
                                      {"threads", threads}};
-  settings["simulation"] = SimulationJson(task.simulation, pipeline::EvaluationOptions().wrench);
+  settings["simulation"] = SimulationJson(task.simulation, EvaluationOptions().wrench);
   settings["map"] = MapJson(task.environment.map);
   return {"study", task.name, study.grippers[item.gripper].name, item.seed, settings.dump()};
 }
@@ -112,13 +107,7 @@ bool SameEvaluation(const store::RunInfo& a, const store::RunInfo& b) {
 }
 
 StudyRunOutcome RunStudy(const StudySpec& study, store::Store* db, const StudyRunOptions& options) {
-  std::vector<StudyItem> mine;
-  const std::vector<StudyItem> items = StudyItems(study);
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (static_cast<int>(i % options.shard.count) == options.shard.index - 1) {
-      mine.push_back(items[i]);
-    }
-  }
+  const std::vector<StudyItem> mine = ShardItems(study, options.shard);
   StudyRunOutcome outcome;
   outcome.evaluations = static_cast<std::int64_t>(mine.size());
   const std::vector<store::RunRecord> stored = db->Runs();
@@ -139,7 +128,7 @@ StudyRunOutcome RunStudy(const StudySpec& study, store::Store* db, const StudyRu
       continue;
     }
     const std::int64_t run = it != stored.end() ? it->id : db->BeginRun(info);
-    pipeline::EvaluationOptions eval;
+    EvaluationOptions eval;
     eval.seed = item.seed;
     eval.threads = options.threads;
     eval.cache_dir = options.cache_dir;
@@ -148,8 +137,8 @@ StudyRunOutcome RunStudy(const StudySpec& study, store::Store* db, const StudyRu
       eval.progress = options.progress->StartEvaluation(info.task_file + " × " + info.gripper_file +
                                                         ", seed " + std::to_string(item.seed));
     }
-    const pipeline::Evaluation e =
-        pipeline::Evaluate(study.tasks[item.task], study.grippers[item.gripper], eval, db, run);
+    const Evaluation e =
+        Evaluate(study.tasks[item.task], study.grippers[item.gripper], eval, db, run);
     if (!e.complete) {
       outcome.interrupted = true;
       break;
@@ -161,4 +150,4 @@ StudyRunOutcome RunStudy(const StudySpec& study, store::Store* db, const StudyRu
   return outcome;
 }
 
-}  // namespace ge::app
+}  // namespace ge::pipeline
