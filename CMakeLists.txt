@@ -12,10 +12,17 @@ endif()
 option(GE_WERROR "Treat compiler warnings as errors" OFF)
 option(GE_BUILD_TESTS "Build the tests" ON)
 option(GE_BUILD_BENCH "Build the benchmarks" ON)
-add_compile_options(-Wall -Wextra -Wpedantic)
-if(GE_WERROR)
-  add_compile_options(-Werror)
-endif()
+
+# The warnings our own targets compile with (the packages' headers are system headers).
+# -Wconversion everywhere but where doubles become Bullet's single-precision floats at every
+# call, by design (sim/, bench/).
+add_library(ge_warnings INTERFACE)
+target_compile_options(ge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                             $<$<BOOL:${GE_WERROR}>:-Werror>)
+add_library(ge_strict_warnings INTERFACE)
+target_compile_options(ge_strict_warnings INTERFACE -Wconversion)
+target_link_libraries(ge_strict_warnings INTERFACE ge_warnings)
+set(GE_FLOAT_BOUNDARY_DIRS sim bench)
 
 include(cmake/Dependencies.cmake)
 
@@ -50,3 +57,20 @@ endif()
 if(GE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Every target of ours gets its warnings here, in one place.
+get_property(ge_dirs DIRECTORY PROPERTY SUBDIRECTORIES)
+foreach(dir ${ge_dirs})
+  get_filename_component(name ${dir} NAME)
+  set(warnings ge_strict_warnings)
+  if(name IN_LIST GE_FLOAT_BOUNDARY_DIRS)
+    set(warnings ge_warnings)
+  endif()
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target ${targets})
+    get_target_property(type ${target} TYPE)
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      target_link_libraries(${target} PRIVATE ${warnings})
+    endif()
+  endforeach()
+endforeach()

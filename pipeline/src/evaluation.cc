@@ -49,6 +49,80 @@ bool Reachable(planning::PlanStatus s) {
   return s == planning::PlanStatus::kStraight || s == planning::PlanStatus::kPlanned;
 }
 
+// What one target cost: its plan (empty when never planned, as after a stop) and the time
+// and steps of planning and simulating it.
+struct TargetCost {
+  std::optional<planning::PlanStatus> plan;
+  double plan_seconds{0};
+  double sim_seconds{0};
+  std::int64_t steps{0};
+};
+
+// The constant part of simulating the targets of one evaluation.
+struct EpisodeRunner {
+  const TaskSpec& task;
+  const EvaluationOptions& options;
+  const sim::SimModel& model;
+  const planning::ApproachPlanner* planner;  // null: every target straight along its axis
+
+  planning::PlanResult Plan(const GraspRecord& target) const {
+    if (!planner) return {planning::PlanStatus::kStraight, "", {}, 0};
+    return planner->Plan(target, options.seed);
+  }
+
+  sim::EpisodeVerdict Judge(const sim::EpisodeFigures& figures) const {
+    return sim::Verdict(figures, task.thresholds, task.simulation.slip_limit);
+  }
+
+  // A target without an approach: a failure, never simulated.
+  EpisodeRecord Unreachable(const GraspRecord& target) const {
+    sim::EpisodeFigures figures;
+    figures.unreachable = true;
+    const sim::EpisodeVerdict verdict = Judge(figures);
+    return {target.id, verdict.outcome, verdict.reason};
+  }
+
+  // The episode of a reachable target, its verdict completed with epsilon.
+  EpisodeRecord Simulate(const GraspRecord& target, const planning::PlanResult& plan,
+                         std::unique_ptr<sim::SimWorkspace>* workspace, TargetCost* cost) const {
+    if (!*workspace) *workspace = std::make_unique<sim::SimWorkspace>(model);
+    const internal::Stopwatch clock;
+    sim::EpisodeOutcome out = (*workspace)->Run(target, plan.path);
+    cost->sim_seconds = clock.Seconds();
+    cost->steps = out.steps;
+    EpisodeRecord& rec = out.record;
+    if (rec.outcome == Outcome::kSuccess || rec.outcome == Outcome::kInterference) {
+      rec.epsilon = metrics::FerrariCannyEpsilon(out.contacts, task.object.mass_properties.com,
+                                                 task.object.torque_radius, options.wrench);
+      out.figures.epsilon = rec.epsilon;
+      const sim::EpisodeVerdict verdict = Judge(out.figures);
+      rec.outcome = verdict.outcome;
+      rec.reason = verdict.reason;
+    }
+    return rec;
+  }
+};
+
+ApproachSummary SummarizeApproaches(const std::vector<TargetCost>& costs) {
+  ApproachSummary a;
+  std::vector<double> planned_seconds;
+  double plan_total = 0, sim_total = 0;
+  for (const TargetCost& cost : costs) {
+    if (!cost.plan) continue;
+    const planning::PlanStatus status = *cost.plan;
+    ++(status == planning::PlanStatus::kStraight ? a.straight
+       : Reachable(status)                       ? a.planned
+                                                 : a.unreachable);
+    planned_seconds.push_back(cost.plan_seconds);
+    plan_total += cost.plan_seconds;
+    sim_total += cost.sim_seconds;
+  }
+  a.median_seconds = Quantile(planned_seconds, 0.5);
+  a.p90_seconds = Quantile(planned_seconds, 0.9);
+  a.share = plan_total + sim_total > 0 ? plan_total / (plan_total + sim_total) : 0;
+  return a;
+}
+
 }  // namespace
 
 Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
@@ -72,75 +146,32 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
     options.progress->episodes_total = n;
   }
 
-  // With task.planning disabled, every target goes straight along its own axis.
   const std::optional<planning::ApproachPlanner> planner =
       task.planning.enabled
           ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, task.planning)
           : std::nullopt;
+  const EpisodeRunner runner{task, options, model, planner ? &*planner : nullptr};
   // Every target is planned, resumed ones too (it is cheap and deterministic), so that the
   // counts cover the whole evaluation.
-  std::vector<std::optional<planning::PlanStatus>> plans(n);
-  std::vector<double> plan_seconds(n), sim_seconds(n);
-
+  std::vector<TargetCost> costs(n);
   internal::EpisodeWriter writer(store, run);
-  std::vector<std::int64_t> steps(n);
   std::vector<std::unique_ptr<sim::SimWorkspace>> workspaces(std::max(1, options.threads));
-  const Eigen::Vector3d& com = task.object.mass_properties.com;
-  auto record = [&](std::int64_t i, const EpisodeRecord& rec) {
-    episodes[i] = rec;
-    writer.Add(rec);
-    if (options.progress) ++options.progress->episodes_done;
-  };
   ParallelFor(0, n, options.threads, [&](int worker, std::int64_t i) {
     if ((options.stop && *options.stop) || writer.failed()) return;
-    planning::PlanResult plan{planning::PlanStatus::kStraight, "", {}, 0};
-    if (planner) plan = planner->Plan(targets[i], options.seed);
-    plans[i] = plan.status;
-    plan_seconds[i] = plan.seconds;
+    const planning::PlanResult plan = runner.Plan(targets[i]);
+    costs[i].plan = plan.status;
+    costs[i].plan_seconds = plan.seconds;
     if (episodes[i]) return;
-    if (!Reachable(plan.status)) {
-      sim::EpisodeFigures figures;
-      figures.unreachable = true;
-      const sim::EpisodeVerdict verdict =
-          sim::Verdict(figures, task.thresholds, task.simulation.slip_limit);
-      record(i, {targets[i].id, verdict.outcome, verdict.reason});
-      return;
-    }
-    if (!workspaces[worker]) workspaces[worker] = std::make_unique<sim::SimWorkspace>(model);
-    const internal::Stopwatch episode_clock;
-    sim::EpisodeOutcome out = workspaces[worker]->Run(targets[i], plan.path);
-    sim_seconds[i] = episode_clock.Seconds();
-    EpisodeRecord& rec = out.record;
-    if (rec.outcome == Outcome::kSuccess || rec.outcome == Outcome::kInterference) {
-      rec.epsilon = metrics::FerrariCannyEpsilon(out.contacts, com, task.object.torque_radius,
-                                                 options.wrench);
-      out.figures.epsilon = rec.epsilon;
-      const sim::EpisodeVerdict verdict =
-          sim::Verdict(out.figures, task.thresholds, task.simulation.slip_limit);
-      rec.outcome = verdict.outcome;
-      rec.reason = verdict.reason;
-    }
-    steps[i] = out.steps;
-    record(i, rec);
+    episodes[i] = Reachable(plan.status)
+                      ? runner.Simulate(targets[i], plan, &workspaces[worker], &costs[i])
+                      : runner.Unreachable(targets[i]);
+    writer.Add(*episodes[i]);
+    if (options.progress) ++options.progress->episodes_done;
   });
   writer.Finish();
 
-  for (std::int64_t s : steps) e.simulated_steps += s;
-  std::vector<double> planned_seconds;
-  double plan_total = 0, sim_total = 0;
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (!plans[i]) continue;
-    const planning::PlanStatus status = *plans[i];
-    ++(status == planning::PlanStatus::kStraight ? e.approach.straight
-       : Reachable(status)                       ? e.approach.planned
-                                                 : e.approach.unreachable);
-    planned_seconds.push_back(plan_seconds[i]);
-    plan_total += plan_seconds[i];
-    sim_total += sim_seconds[i];
-  }
-  e.approach.median_seconds = Quantile(planned_seconds, 0.5);
-  e.approach.p90_seconds = Quantile(planned_seconds, 0.9);
-  e.approach.share = plan_total + sim_total > 0 ? plan_total / (plan_total + sim_total) : 0;
+  for (const TargetCost& cost : costs) e.simulated_steps += cost.steps;
+  e.approach = SummarizeApproaches(costs);
   for (const auto& episode : episodes) {
     if (episode) {
       e.episodes.push_back(*episode);
