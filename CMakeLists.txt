@@ -14,8 +14,8 @@ option(GE_BUILD_TESTS "Build the tests" ON)
 option(GE_BUILD_BENCH "Build the benchmarks" ON)
 
 # The warnings our own targets compile with (the packages' headers are system headers).
-# -Wconversion everywhere but where doubles become Bullet's single-precision floats at every
-# call, by design (sim/, bench/).
+# -Wconversion in the libraries and the tool, but not where doubles become Bullet's
+# single-precision floats at every call, by design (sim/, bench/), nor in the tests.
 add_library(ge_warnings INTERFACE)
 target_compile_options(ge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                              $<$<BOOL:${GE_WERROR}>:-Werror>)
@@ -69,7 +69,9 @@ foreach(dir ${ge_dirs})
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(target ${targets})
     get_target_property(type ${target} TYPE)
-    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+    if(target MATCHES "_test$")
+      target_link_libraries(${target} PRIVATE ge_warnings)
+    elseif(NOT type STREQUAL "INTERFACE_LIBRARY")
       target_link_libraries(${target} PRIVATE ${warnings})
     endif()
   endforeach()

@@ -51,8 +51,8 @@ void VerticalText(cv::Mat& img, const std::string& text, cv::Point center, doubl
 std::vector<double> Ticks(const Axis& axis) {
   std::vector<double> ticks;
   for (auto k = static_cast<long>(std::ceil(axis.lo / axis.step - 1e-9));
-       k * axis.step <= axis.hi + 1e-9; ++k) {
-    ticks.push_back(k * axis.step);
+       static_cast<double>(k) * axis.step <= axis.hi + 1e-9; ++k) {
+    ticks.push_back(static_cast<double>(k) * axis.step);
   }
   return ticks;
 }

@@ -45,7 +45,8 @@ nlohmann::ordered_json ReportJson(const TaskSpec& task, const Scored& s,
                           {"translation_weight", task.thresholds.translation_weight},
                           {"rotation_weight", task.thresholds.rotation_weight}};
   const double episodes = static_cast<double>(e.episodes.size());
-  report["unstable_share"] = episodes > 0 ? e.metrics.counts.num_unstable / episodes : 0.0;
+  report["unstable_share"] =
+      episodes > 0 ? static_cast<double>(e.metrics.counts.num_unstable) / episodes : 0.0;
   report["simulated_steps"] = e.simulated_steps;
   report["approach"] = pipeline::ApproachJson(e.approach);
   report["timings_s"] = e.seconds;

@@ -7,7 +7,10 @@
 #include "commands.h"
 #include "ge/core/error.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// Parses the command line and runs the command; usage errors are answered here.
+int Run(int argc, char** argv) {
   CLI::App app{"gripper-eval " GE_VERSION
                ": scores parallel-jaw finger designs with statistical gripper quality "
                "metrics from sampled, planned and simulated grasps"};
@@ -24,6 +27,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;  // a usage error is bad input too
+  }
+  return 0;
+}
+
+}  // namespace
+
+// Nothing escapes main as a crash: bad input exits 2, anything else 1.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
   } catch (const ge::app::ExitRequest& e) {
     return e.code();
   } catch (const ge::InputError& e) {
@@ -32,6 +45,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());
     return 1;
+  } catch (...) {
+    std::fprintf(stderr, "internal error: an unknown exception\n");
+    return 1;
   }
-  return 0;
 }

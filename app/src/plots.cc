@@ -188,7 +188,7 @@ void DrawProjection(cv::Mat& img, const cv::Rect& plot, const TaskSummary& task,
 }  // namespace
 
 void WriteBarChart(const TaskSummary& task, const std::filesystem::path& png) {
-  const int count = std::max<int>(1, task.grippers.size());
+  const int count = std::max(1, static_cast<int>(task.grippers.size()));
   constexpr int kLeft = 100, kRight = 30, kTableRow = 26;
   const int width = std::max(900, kLeft + kRight + 180 * count);
   const int group = (width - kLeft - kRight) / count;
@@ -201,6 +201,7 @@ void WriteBarChart(const TaskSummary& task, const std::filesystem::path& png) {
   const Axis axis = RelativeAxis(task, scale);
 
   std::vector<LegendEntry> entries;
+  entries.reserve(kMetrics.size() + 1);
   for (const Metric& metric : kMetrics) {
     entries.push_back({metric.mark, metric.color, metric.legend});
   }

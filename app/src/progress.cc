@@ -103,13 +103,15 @@ std::string ProgressDisplay::Line(std::chrono::steady_clock::time_point now) con
 
   const std::int64_t simulated = simulated_before_ + (done - counters_.episodes_resumed);
   const double elapsed = Seconds(now - start_).count();
-  const double rate = elapsed > 0 ? simulated / elapsed : 0;
-  const double left = rate > 0 ? (total - done) / rate : NAN;
+  const double rate = elapsed > 0 ? static_cast<double>(simulated) / elapsed : 0;
+  const double left = rate > 0 ? static_cast<double>(total - done) / rate : NAN;
   // The next evaluations take as long as the finished ones did, or as this one will.
-  const double per_evaluation = evaluated_now_ > 0
-                                    ? Seconds(evaluation_start_ - start_).count() / evaluated_now_
-                                    : Seconds(now - evaluation_start_).count() + left;
-  const double study_left = left + (evaluations_ - finished_ - 1) * per_evaluation;
+  const double per_evaluation =
+      evaluated_now_ > 0
+          ? Seconds(evaluation_start_ - start_).count() / static_cast<double>(evaluated_now_)
+          : Seconds(now - evaluation_start_).count() + left;
+  const double study_left =
+      left + static_cast<double>(evaluations_ - finished_ - 1) * per_evaluation;
   char tail[160];
   std::snprintf(tail, sizeof tail, "%lld/%lld episodes, %.1f episodes/s, %s left (study: %s)",
                 static_cast<long long>(done), static_cast<long long>(total), rate,

@@ -60,7 +60,8 @@ std::vector<GraspRecord> FilterSe3(const std::vector<GraspRecord>& grasps,
     if (!keep) continue;
     kept.push_back(grasp);
     kept_points.points.push_back(p);
-    tree.addPoints(kept_points.points.size() - 1, kept_points.points.size() - 1);
+    const auto last = static_cast<unsigned>(kept_points.points.size() - 1);
+    tree.addPoints(last, last);
   }
   return kept;
 }

@@ -9,8 +9,8 @@ namespace ge::grasp {
 
 class TargetChecker::Impl {
  public:
-  Impl(const ObjectModel& object, const collision::GripperGeometry& gripper, double clearance)
-      : gripper(gripper), clearance(clearance), caster(object.mesh) {
+  Impl(const ObjectModel& object, const collision::GripperGeometry& geometry, double open_clearance)
+      : gripper(geometry), clearance(open_clearance), caster(object.mesh) {
     world.Add(collision::Shape::FromMesh(object.mesh), Eigen::Isometry3d::Identity());
   }
 

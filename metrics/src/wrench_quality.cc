@@ -56,7 +56,7 @@ Eigen::Matrix<double, kWrenchDim, Eigen::Dynamic> EdgeWrenches(const std::vector
     const Eigen::Vector3d t2 = contact.n.cross(t1);
     const int edges = contact.mu > 0 ? cone_edges : 1;
     for (int j = 0; j < edges; ++j) {
-      const double angle = 2 * EIGEN_PI * j / edges;
+      const auto angle = static_cast<double>(2 * EIGEN_PI * j / edges);  // in long double
       const Eigen::Vector3d f =
           contact.n + contact.mu * (std::cos(angle) * t1 + std::sin(angle) * t2);
       wrenches.col(column).head<3>() = f;

@@ -40,7 +40,9 @@ std::vector<std::optional<EpisodeRecord>> StoredEpisodes(const store::Store& sto
 double Quantile(std::vector<double> values, double q) {
   if (values.empty()) return 0;
   const std::size_t k =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(q * values.size()))) - 1;
+      std::max<std::size_t>(
+          1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())))) -
+      1;
   std::nth_element(values.begin(), values.begin() + k, values.end());
   return values[k];
 }

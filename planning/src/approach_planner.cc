@@ -466,7 +466,7 @@ class ApproachPlanner::Impl {
     // The ends exactly as given, and every segment re-checked, else the planner's own path.
     for (const og::PathGeometric* path : {&simplified, &raw}) {
       std::vector<Pose> poses;
-      for (std::size_t i = 0; i < path->getStateCount(); ++i) {
+      for (unsigned i = 0; i < path->getStateCount(); ++i) {
         poses.push_back(ToPose(path->getState(i)));
       }
       poses.front() = X_start;

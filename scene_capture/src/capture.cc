@@ -96,7 +96,8 @@ SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
   if (settings.level) {
     const internal::PlaneFit fit = internal::FitPlane(points, settings.plane_distance);
     const auto needed = std::max<std::int64_t>(
-        3, static_cast<std::int64_t>(std::ceil(kMinPlaneShare * points.size())));
+        3,
+        static_cast<std::int64_t>(std::ceil(kMinPlaneShare * static_cast<double>(points.size()))));
     if (fit.found && static_cast<std::int64_t>(fit.inliers.size()) >= needed) {
       Eigen::Vector3d n = fit.normal;
       double offset = fit.offset;

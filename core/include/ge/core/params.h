@@ -119,10 +119,10 @@ ParamField<P> BoolField(const char* key, bool P::*member) {
 }
 template <typename P>
 ParamField<P> ChoiceField(const char* key, std::string P::*member,
-                          std::vector<std::string> choices) {
+                          const std::vector<std::string>& choices) {
   ParamField<P> field = internal::MakeField<P>(key, FieldKind::kChoice, member, nullptr, "");
   field.info.must = internal::ChoiceMust(choices);
-  field.info.choices = std::move(choices);
+  field.info.choices = choices;
   return field;
 }
 template <typename P>
