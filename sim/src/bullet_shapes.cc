@@ -40,7 +40,7 @@ std::unique_ptr<btCompoundShape> MakeCompound(
       std::make_unique<FixedThresholdCompound>(p.contact_threshold, static_cast<int>(hulls.size()));
   for (const std::vector<Eigen::Vector3d>& hull : hulls) {
     auto shape = std::make_unique<btConvexHullShape>();
-    for (const Eigen::Vector3d& p : hull) shape->addPoint(ToBt(p), false);
+    for (const Eigen::Vector3d& point : hull) shape->addPoint(ToBt(point), false);
     // The margin first: the cached bounds include the margin of the moment, and with
     // Bullet's 4 cm default every piece's bounds were 4 cm too wide (two neighbouring Dolts
     // then tested nearly all of their 115 x 115 piece pairs every step).
