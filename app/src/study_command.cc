@@ -41,7 +41,7 @@ void InstallStopHandlers() {
 std::string StorePath(const fs::path& dir) { return (dir / "study.sqlite").string(); }
 
 fs::path MakeOutputDir(const std::string& out) {
-  const fs::path dir(out);
+  fs::path dir(out);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
@@ -91,7 +91,7 @@ void RunStudyCommand(const StudyOptions& options) {
     std::fprintf(stderr,
                  "stopped: %lld of %lld evaluations of shard %d/%d complete; every finished "
                  "episode is in %s.\nto resume, run the same command again\n",
-                 static_cast<long long>(outcome.already_complete + outcome.completed),
+                 static_cast<long long>(outcome.already_complete) + outcome.completed,
                  static_cast<long long>(outcome.evaluations), shard.index, shard.count,
                  StorePath(dir).c_str());
     throw ExitRequest(128 + (g_signal != 0 ? g_signal : SIGINT));
@@ -141,8 +141,9 @@ void RunMerge(const MergeOptions& options) {
   }
   int copied = 0;
   for (const auto& [path, r] : runs) {
+    const store::RunInfo& info = r.info;  // a lambda may not capture a structured binding
     const bool have = std::any_of(present.begin(), present.end(), [&](const store::RunInfo& p) {
-      return pipeline::SameEvaluation(p, r.info);
+      return pipeline::SameEvaluation(p, info);
     });
     if (have) continue;
     db->CopyRun(path, r.id);
