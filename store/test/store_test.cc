@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -122,15 +121,10 @@ TEST_F(StoreTest, RoundTripsGraspsInIdOrder) {
 }
 
 TEST_F(StoreTest, RoundTripsEveryOutcomeAndReason) {
-  const std::array<Outcome, 4> outcomes{Outcome::kSuccess, Outcome::kInterference,
-                                        Outcome::kFailure, Outcome::kUnstable};
-  const std::array<FailureReason, 8> reasons{
-      FailureReason::kNone,        FailureReason::kMissed,    FailureReason::kDropped,
-      FailureReason::kSlipped,     FailureReason::kLowWrench, FailureReason::kFixedCollision,
-      FailureReason::kUnreachable, FailureReason::kUnstable};
+  // Every value the core types define, so that a new outcome or reason is round-tripped too.
   std::vector<EpisodeRecord> episodes;
-  for (Outcome outcome : outcomes) {
-    for (FailureReason reason : reasons) {
+  for (Outcome outcome : kAllOutcomes) {
+    for (FailureReason reason : kAllFailureReasons) {
       const auto id = static_cast<std::int64_t>(episodes.size());
       const auto x = static_cast<double>(id);
       episodes.push_back({id, outcome, reason, 0.01 * x, 0.5 + x, 1e-3 * x});
@@ -159,7 +153,7 @@ TEST_F(StoreTest, RoundTripsEveryOutcomeAndReason) {
     EXPECT_EQ(read[i].interference, episodes[i].interference);
     EXPECT_EQ(read[i].slip, episodes[i].slip);
   }
-  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("episodes", 32)));
+  EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("episodes", 36)));  // 4 outcomes x 9 reasons
 }
 
 TEST_F(StoreTest, WritesTenThousandGrasps) {
