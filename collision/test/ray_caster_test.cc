@@ -34,10 +34,11 @@ TEST(RayCasterTest, RaysIntoAConvexSolidEnterThenLeave) {
     const Eigen::Vector3d o(std::cos(a), std::sin(a), 0.001 + 0.004 * i);
     const Eigen::Vector3d d = (Eigen::Vector3d(0.01, -0.02, 0.1) - o).normalized();
     caster.CastAll(o, d, 0, 10, &hits);
-    // A convex solid: a ray that enters it leaves it exactly once.
-    ASSERT_EQ(hits.size() % 2, 0u);
-    ASSERT_GE(hits.size(), 2u) << i;
+    // A convex solid: a ray aimed at an inside point enters it once and leaves it once.
+    ASSERT_EQ(hits.size(), 2u) << i;
     EXPECT_LT(mesh.Normal(hits[0].triangle).dot(d), 0);
+    EXPECT_GT(mesh.Normal(hits[1].triangle).dot(d), 0);
+    EXPECT_LT(hits[0].t, hits[1].t);
   }
 }
 
