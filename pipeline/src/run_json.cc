@@ -3,6 +3,16 @@
 #include <cstdio>
 
 namespace ge::pipeline {
+namespace {
+
+// "0.1 s": a duration as the reports name it.
+std::string Seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", s);
+  return text;
+}
+
+}  // namespace
 
 std::string Hex64(std::uint64_t value) {
   char buffer[17];
@@ -52,8 +62,8 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
            "105/109"},
           {"wrench_model",
            "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
-           "hold's last 0.1 s), " +
-               std::to_string(w.cone_edges) +
+           "hold's last " +
+               Seconds(p.patch_time) + "), " + std::to_string(w.cone_edges) +
                "-edge friction cones, torques scaled by 1/r (r: largest com-to-surface "
                "distance)"}};
 }
