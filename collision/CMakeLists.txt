@@ -1,4 +1,5 @@
-add_library(ge_collision src/collision_world.cc src/ray_caster.cc src/gripper_geometry.cc)
+add_library(ge_collision src/collision_world.cc src/ray_caster.cc src/gripper_geometry.cc
+  src/solid_world.cc)
 add_library(ge::collision ALIAS ge_collision)
 target_include_directories(ge_collision PUBLIC include PRIVATE src)
 target_link_libraries(ge_collision PUBLIC ge::core PRIVATE fcl octomap)

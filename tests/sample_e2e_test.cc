@@ -76,7 +76,9 @@ TEST_P(SampleEndToEnd, EveryStoredRecordHoldsUp) {
        {"samples", "targets", "cone_rejected", "filtered_samples", "filtered_targets"}) {
     EXPECT_GT(summary["counts"][key].get<int>(), 0) << key;
   }
-  EXPECT_EQ(summary["counts"]["samples"].get<int>(), 1500);
+  // N counts targets (the tasks' default): the sampler drew until the 1500th.
+  EXPECT_EQ(summary["counts"]["targets"].get<int>(), 1500);
+  EXPECT_GT(summary["counts"]["samples"].get<int>(), 1500);
 
   const TaskSpec task = LoadTaskFile(task_file);
   const GripperDesign gripper = LoadGripperFile(gripper_file);
@@ -86,8 +88,8 @@ TEST_P(SampleEndToEnd, EveryStoredRecordHoldsUp) {
   const auto targets = db->ReadGrasps(1, "targets");
   const auto filtered_samples = db->ReadGrasps(1, "filtered_samples");
   const auto filtered_targets = db->ReadGrasps(1, "filtered_targets");
-  ASSERT_EQ(samples.size(), 1500u);
-  EXPECT_EQ(targets.size(), summary["counts"]["targets"].get<size_t>());
+  ASSERT_EQ(targets.size(), 1500u);
+  EXPECT_EQ(samples.size(), summary["counts"]["samples"].get<size_t>());
 
   for (const GraspRecord& g : samples) {
     ASSERT_LE(DistanceToMesh(task.object.mesh, g.p_O1), 1e-6) << g.id;
@@ -98,13 +100,24 @@ TEST_P(SampleEndToEnd, EveryStoredRecordHoldsUp) {
     ASSERT_LE(AngleBetween(z_W, task.approach.direction), task.approach.cone_angle + 1e-9);
   }
   const collision::GripperGeometry geometry(gripper);
-  const grasp::TargetChecker checker(task.object, geometry, task.sampling.clearance);
-  for (const GraspRecord& g : targets) ASSERT_FALSE(checker.Collides(g)) << g.id;
-  for (const auto* filtered : {&filtered_samples, &filtered_targets}) {
-    for (size_t i = 0; i < filtered->size(); ++i) {
-      for (size_t j = i + 1; j < filtered->size(); ++j) {
-        ASSERT_FALSE(grasp::TooClose((*filtered)[i], (*filtered)[j], task.filter))
-            << (*filtered)[i].id << " " << (*filtered)[j].id;
+  // The targets are exactly the samples where the open gripper is free of the part and
+  // the belt, and the last draw is the last target.
+  const grasp::TargetChecker checker(task, geometry);
+  std::vector<std::int64_t> free_ids;
+  for (const GraspRecord& g : samples) {
+    if (!checker.Collides(g)) free_ids.push_back(g.id);
+  }
+  std::vector<std::int64_t> target_ids;
+  for (const GraspRecord& g : targets) target_ids.push_back(g.id);
+  EXPECT_EQ(target_ids, free_ids);
+  EXPECT_EQ(samples.back().id, targets.back().id);
+  const std::pair<const std::vector<GraspRecord>*, const FilterParams*> filtered[] = {
+      {&filtered_samples, &task.coverage_filter}, {&filtered_targets, &task.filter}};
+  for (const auto& [grasps, params] : filtered) {
+    for (size_t i = 0; i < grasps->size(); ++i) {
+      for (size_t j = i + 1; j < grasps->size(); ++j) {
+        ASSERT_FALSE(grasp::TooClose((*grasps)[i], (*grasps)[j], *params))
+            << (*grasps)[i].id << " " << (*grasps)[j].id;
       }
     }
   }

@@ -61,9 +61,9 @@ std::string Cell(const std::optional<double>& x, const char* format) {
 }
 
 void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::uint64_t seed) {
-  std::printf("%s, seed %llu, %lld samples per gripper\n", task.name.c_str(),
-              static_cast<unsigned long long>(seed),
-              static_cast<long long>(task.sampling.num_samples));
+  std::printf("%s, seed %llu, N = %lld %s per gripper\n", task.name.c_str(),
+              static_cast<unsigned long long>(seed), static_cast<long long>(task.sampling.n),
+              task.sampling.count.c_str());
   if (const OccupancyMap& map = task.environment.map; !map.empty()) {
     std::printf("scanned map %s: %g mm cells, %lld occupied voxels (simulated: %s)\n",
                 map.source.c_str(), 1e3 * map.resolution, static_cast<long long>(map.VoxelCount()),
@@ -127,7 +127,8 @@ TaskSpec LoadEvaluateTask(const EvaluateOptions& options) {
 
 // metrics.csv keeps the few counts it always had; runs.csv has them all.
 constexpr const char* kMetricsCsvCounts[] = {"filtered_samples", "filtered_targets", "success",
-                                             "interference",     "failure",          "unstable"};
+                                             "interference",     "covered",          "failure",
+                                             "unstable"};
 
 void WriteReports(const std::filesystem::path& dir, const TaskSpec& task,
                   const std::vector<Scored>& scored, const nlohmann::ordered_json& settings) {

@@ -35,7 +35,7 @@ int RunOptions::Threads() const { return threads > 0 ? threads : HardwareThreads
 
 TaskSpec RunOptions::LoadTask() const {
   TaskSpec t = LoadTaskFile(task);
-  if (samples > 0) t.sampling.num_samples = samples;
+  if (samples > 0) t.sampling.n = samples;
   ResolveTaskMap(&t);
   return t;
 }
@@ -45,17 +45,15 @@ void ResolveTaskMap(TaskSpec* task) { scene::ResolveMap(task, DefaultCacheDir())
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
                                             std::uint64_t seed) {
   const Eigen::Vector3d& a = task.approach.direction;
-  return {{"task", options.task.empty() ? task.source : options.task},
-          {"gripper", options.gripper.empty() ? "built-in" : options.gripper},
-          {"seed", seed},
-          {"num_samples", task.sampling.num_samples},
-          {"normal_tolerance_deg", task.sampling.normal_tolerance * 180 / M_PI},
-          {"clearance_m", task.sampling.clearance},
-          {"approach_direction", {a.x(), a.y(), a.z()}},
-          {"cone_deg", task.approach.cone_angle * 180 / M_PI},
-          {"filter_distance_m", task.filter.distance},
-          {"filter_angle_deg", task.filter.angle * 180 / M_PI},
-          {"map", pipeline::MapJson(task.environment.map)}};
+  nlohmann::ordered_json settings = {
+      {"task", options.task.empty() ? task.source : options.task},
+      {"gripper", options.gripper.empty() ? "built-in" : options.gripper},
+      {"seed", seed},
+      {"approach_direction", {a.x(), a.y(), a.z()}},
+      {"cone_deg", task.approach.cone_angle * 180 / M_PI}};
+  settings.update(pipeline::GraspSettingsJson(task));
+  settings["map"] = pipeline::MapJson(task.environment.map);
+  return settings;
 }
 
 nlohmann::ordered_json ObjectJson(const ObjectModel& object) {

@@ -32,6 +32,7 @@ RunRow MakeRunRow(const std::string& task, const std::string& gripper, std::uint
   row.counts.emplace_back("episodes", episodes);
   row.counts.emplace_back("success", c.num_success);
   row.counts.emplace_back("interference", c.num_interference);
+  row.counts.emplace_back("covered", c.num_covered);
   row.counts.emplace_back("failure", c.num_failure);
   row.counts.emplace_back("unstable", c.num_unstable);
   for (FailureReason reason : kAllFailureReasons) {

@@ -52,8 +52,8 @@ void RunSample(const RunOptions& options) {
       static_cast<long long>(c.outside_cone), grasps.targets.size(), grasps.filtered_samples.size(),
       grasps.filtered_targets.size(), (dir / "summary.json").c_str());
   if (grasps.sampler_exhausted) {
-    std::printf("note: the draw budget ran out before %lld samples were found\n",
-                static_cast<long long>(task.sampling.num_samples));
+    std::printf("note: the draw budget ran out before %lld %s were found\n",
+                static_cast<long long>(task.sampling.n), task.sampling.count.c_str());
   }
 }
 

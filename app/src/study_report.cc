@@ -64,7 +64,8 @@ StoredRun ReadRun(const store::Store& db, const store::RunRecord& record) {
   const std::vector<store::StageInfo> stages = db.Stages(record.id);
   const std::vector<EpisodeRecord> episodes = db.ReadEpisodes(record.id);
   const metrics::GripperMetrics m = metrics::ComputeGripperMetrics(
-      episodes, StageCount(stages, "filtered_targets"), StageCount(stages, "filtered_samples"));
+      episodes, StageCount(stages, "filtered_targets"), StageCount(stages, "filtered_samples"),
+      StageCount(stages, std::string(store::kCoveredDatabase)));
   // The sampler's counts live in the summary; the databases' in their stages.
   const Json summary = Json::parse(record.summary_json);
   return {MakeRunRow(record.info.task_file, record.info.gripper_file, record.info.seed, m,

@@ -29,7 +29,7 @@ void Cutout(GripperDesign* g) {
 }
 
 // A cylinder standing on the table z = 0, approached from the top within 45 degrees.
-TaskSpec TopPick(const std::string& name, std::int64_t num_samples) {
+TaskSpec TopPick(const std::string& name, std::int64_t n) {
   TaskSpec task;
   task.name = name;
   task.source = "built-in";
@@ -37,7 +37,7 @@ TaskSpec TopPick(const std::string& name, std::int64_t num_samples) {
   task.environment.planes.push_back({Eigen::Vector3d::UnitZ(), 0.0});
   task.approach.direction = -Eigen::Vector3d::UnitZ();
   task.approach.cone_angle = M_PI / 4;
-  task.sampling.num_samples = num_samples;
+  task.sampling.n = n;
   task.seed = 1;
   return task;
 }
@@ -57,8 +57,8 @@ std::vector<GripperDesign> ReferenceGrippers() {
   return out;
 }
 
-TaskSpec ExampleScanTask(std::int64_t num_samples, const std::string& cloud) {
-  TaskSpec task = TopPick("scan_table_cylinder", num_samples);
+TaskSpec ExampleScanTask(std::int64_t n, const std::string& cloud) {
+  TaskSpec task = TopPick("scan_table_cylinder", n);
   task.X_WO.translation() = Eigen::Vector3d(-0.14, -0.11, 0);
   CaptureSettings capture;
   capture.cloud = cloud;
@@ -68,16 +68,16 @@ TaskSpec ExampleScanTask(std::int64_t num_samples, const std::string& cloud) {
   return task;
 }
 
-TaskSpec ExampleTableTask(std::int64_t num_samples) {
+TaskSpec ExampleTableTask(std::int64_t n) {
   constexpr double kCell = 0.075;
-  TaskSpec task = TopPick("table_cylinders", num_samples);
+  TaskSpec task = TopPick("table_cylinders", n);
   for (int i = -1; i <= 1; ++i) {
     for (int j = -1; j <= 1; ++j) {
       if (i == 0 && j == 0) continue;
-      Neighbour n;
-      n.object = task.object;
-      n.X_WN.translation() = Eigen::Vector3d(i * kCell, j * kCell, 0);
-      task.neighbours.push_back(n);
+      Neighbour neighbour;
+      neighbour.object = task.object;
+      neighbour.X_WN.translation() = Eigen::Vector3d(i * kCell, j * kCell, 0);
+      task.neighbours.push_back(neighbour);
     }
   }
   return task;

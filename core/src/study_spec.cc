@@ -104,12 +104,12 @@ StudySpec LoadStudyFile(const std::string& path) {
     if (o->Has("samples")) {
       // It replaces each task's sampling.n, so it obeys that field's rule.
       SamplerParams sampling;
-      sampling.num_samples = o->Integer("samples", std::nullopt);
+      sampling.n = o->Integer("samples", std::nullopt);
       if (const ParamField<SamplerParams>* bad =
               FirstInvalidField(SamplerParams::Spec(), sampling)) {
         o->Fail("samples", bad->info.must);
       }
-      study.samples = sampling.num_samples;
+      study.samples = sampling.n;
     }
     o->Finish();
   }
@@ -120,7 +120,7 @@ StudySpec LoadStudyFile(const std::string& path) {
       in, "tasks", LoadTaskFile, [](const TaskSpec& t) { return t.name; }, &study.task_files,
       &study.tasks);
   if (study.samples) {
-    for (TaskSpec& task : study.tasks) task.sampling.num_samples = *study.samples;
+    for (TaskSpec& task : study.tasks) task.sampling.n = *study.samples;
   }
   study.seeds = ReadSeeds(in);
   in.Finish();

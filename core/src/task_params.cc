@@ -19,9 +19,9 @@ const ParamSpec<SamplerParams>& SamplerParams::Spec() {
   static const ParamSpec<P> spec{
       "sampling",
       {IntegerField(
-           "n", &P::num_samples,
-           [](const P& p) { return p.num_samples > 0 && p.num_samples <= 10'000'000; },
+           "n", &P::n, [](const P& p) { return p.n > 0 && p.n <= 10'000'000; },
            "be between 1 and 10000000"),
+       ChoiceField("count", &P::count, {"targets", "samples"}),
        AngleField(
            "normal_tolerance", &P::normal_tolerance,
            [](const P& p) { return p.normal_tolerance >= 0 && p.normal_tolerance < M_PI / 2; },
@@ -35,15 +35,29 @@ const ParamSpec<SamplerParams>& SamplerParams::Spec() {
   return spec;
 }
 
-const ParamSpec<FilterParams>& FilterParams::Spec() {
+namespace {
+
+ParamSpec<FilterParams> FilterSpecNamed(const char* section) {
   using P = FilterParams;
-  static const ParamSpec<P> spec{
-      "filter",
+  return {
+      section,
       {LengthField(
            "distance", &P::distance, [](const P& p) { return p.distance >= 0; }, "be zero or more"),
        AngleField(
            "angle", &P::angle, [](const P& p) { return p.angle >= 0 && p.angle <= M_PI; },
-           "be between 0 and 180 degrees")}};
+           "be between 0 and 180 degrees"),
+       ChoiceField("shape", &P::shape, {"ball", "box"})}};
+}
+
+}  // namespace
+
+const ParamSpec<FilterParams>& FilterParams::Spec() {
+  static const ParamSpec<FilterParams> spec = FilterSpecNamed("filter");
+  return spec;
+}
+
+const ParamSpec<FilterParams>& FilterParams::CoverageSpec() {
+  static const ParamSpec<FilterParams> spec = FilterSpecNamed("coverage_filter");
   return spec;
 }
 

@@ -145,6 +145,7 @@ TaskSpec LoadTaskFile(const std::string& path) {
   ReadParamsMap(in, "thresholds", Thresholds::Spec(), &task.thresholds);
   ReadParamsMap(in, "sampling", SamplerParams::Spec(), &task.sampling);
   ReadParamsMap(in, "filter", FilterParams::Spec(), &task.filter);
+  ReadParamsMap(in, "coverage_filter", FilterParams::CoverageSpec(), &task.coverage_filter);
   ReadParamsMap(in, "simulation", SimParams::Spec(), &task.simulation);
   ReadParamsMap(in, "planning", PlanningParams::Spec(), &task.planning);
   const std::int64_t seed = in.Integer("seed", 0);

@@ -34,7 +34,7 @@ TEST(ReferenceTest, GripperFilesMatchTheBuiltInDesigns) {
 TEST(ReferenceTest, TableSceneHasEightNeighboursAroundTheTarget) {
   const TaskSpec task = ExampleTableTask(100);
   EXPECT_EQ(task.neighbours.size(), 8u);
-  EXPECT_EQ(task.sampling.num_samples, 100);
+  EXPECT_EQ(task.sampling.n, 100);
   for (const Neighbour& n : task.neighbours) {
     const double d = n.X_WN.translation().head<2>().lpNorm<Eigen::Infinity>();
     EXPECT_NEAR(d, 0.075, 1e-12);
@@ -46,7 +46,7 @@ TEST(ReferenceTest, TableTaskFileMatchesTheExample) {
   const TaskSpec file =
       LoadTaskFile(std::string(GE_SOURCE_DIR) + "/data/tasks/table_cylinders.yaml");
   const TaskSpec code = ExampleTableTask(500);
-  EXPECT_EQ(file.sampling.num_samples, code.sampling.num_samples);
+  EXPECT_EQ(file.sampling.n, code.sampling.n);
   EXPECT_EQ(file.object.mesh.triangles.size(), code.object.mesh.triangles.size());
   EXPECT_NEAR(file.object.mass_properties.volume, code.object.mass_properties.volume, 1e-12);
   ASSERT_EQ(file.neighbours.size(), code.neighbours.size());

@@ -34,7 +34,7 @@ TEST_F(StudySpecTest, ExpandsGlobsInOrderAndAppliesTheOverrides) {
   EXPECT_EQ(study.grippers[1].name, "g_clumsy");
   EXPECT_EQ(study.grippers[2].name, "a_standard");
   ASSERT_EQ(study.tasks.size(), 1u);
-  EXPECT_EQ(study.tasks[0].sampling.num_samples, 120);
+  EXPECT_EQ(study.tasks[0].sampling.n, 120);
   EXPECT_EQ(study.samples, 120);
   EXPECT_THAT(study.seeds, ElementsAre(1u, 2u, 3u));
 }
@@ -49,7 +49,7 @@ TEST_F(StudySpecTest, TakesAListOfSeedsAndFilesRelativeToTheStudy) {
   EXPECT_EQ(study.gripper_files[0], dir_.Path("g/flat.yaml"));
   EXPECT_THAT(study.seeds, ElementsAre(7u, 0u, 42u));
   EXPECT_EQ(study.samples, std::nullopt);
-  EXPECT_EQ(study.tasks[0].sampling.num_samples, 500);  // the task's own
+  EXPECT_EQ(study.tasks[0].sampling.n, 500);  // the task's own
 }
 
 struct BadStudy {

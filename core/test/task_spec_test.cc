@@ -47,7 +47,7 @@ seed: 42
   EXPECT_TRUE(task.approach.direction.isApprox(-Eigen::Vector3d::UnitY()));
   EXPECT_NEAR(task.approach.cone_angle, M_PI / 4, 1e-15);
   EXPECT_DOUBLE_EQ(task.thresholds.i_max, 0.05);
-  EXPECT_EQ(task.sampling.num_samples, 500);
+  EXPECT_EQ(task.sampling.n, 500);
   EXPECT_NEAR(task.sampling.clearance, 0.005, 1e-15);
   EXPECT_NEAR(task.filter.distance, 0.005, 1e-15);
   EXPECT_EQ(task.seed, 42u);

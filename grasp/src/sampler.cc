@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "ge/collision/ray_caster.h"
+#include "ge/core/error.h"
 #include "ge/core/geometry.h"
 #include "ge/core/parallel.h"
 #include "ge/core/random.h"
@@ -112,32 +113,42 @@ struct Sampler {
 
 SampleSet SampleGrasps(const ObjectModel& object, const Eigen::Isometry3d& X_WO,
                        const ApproachSpec& approach, const SamplerParams& params,
-                       double max_opening, std::uint64_t seed, int threads) {
+                       double max_opening, std::uint64_t seed, int threads,
+                       const TargetChecker* checker) {
+  GE_DEMAND(params.IsValid() && (checker || !params.CountsTargets()));
   const collision::RayCaster caster(object.mesh);
   const AreaSampler area(object.mesh);
   const Sampler sampler{object.mesh, caster, area,        X_WO.linear(),
                         approach,    params, max_opening, seed};
   SampleSet set;
-  const std::int64_t budget = params.num_samples * params.max_draws_per_sample;
-  // Draws run in parallel batches; they are scanned in order and the scan stops at the
-  // num_samples-th acceptance, so the counts do not depend on the batch size either.
-  const std::int64_t batch = std::max<std::int64_t>(4096, params.num_samples);
+  SamplerCounts& c = set.counts;
+  const std::int64_t& counted = params.CountsTargets() ? c.targets : c.accepted;
+  const std::int64_t budget = params.n * params.max_draws_per_sample;
+  // Draws run in parallel batches; they are scanned in order and the scan stops at the n-th
+  // counted grasp, so the result does not depend on the batch size either.
+  const std::int64_t batch = std::max<std::int64_t>(4096, params.n);
   std::vector<Draw> verdicts;
+  std::vector<char> free;
   std::vector<GraspRecord> grasps;
-  for (std::int64_t first = 0; first < budget && set.counts.accepted < params.num_samples;
-       first += batch) {
+  for (std::int64_t first = 0; first < budget && counted < params.n; first += batch) {
     const std::int64_t n = std::min(batch, budget - first);
     verdicts.assign(n, Draw::kNoExit);
+    free.assign(n, 0);
     grasps.resize(n);
-    ParallelFor(0, n, threads,
-                [&](std::int64_t i) { verdicts[i] = sampler.Run(first + i, &grasps[i]); });
-    for (std::int64_t i = 0; i < n && set.counts.accepted < params.num_samples; ++i) {
-      SamplerCounts& c = set.counts;
+    ParallelFor(0, n, threads, [&](std::int64_t i) {
+      verdicts[i] = sampler.Run(first + i, &grasps[i]);
+      free[i] = verdicts[i] == Draw::kAccepted && checker && !checker->Collides(grasps[i]);
+    });
+    for (std::int64_t i = 0; i < n && counted < params.n; ++i) {
       ++c.draws;
       switch (verdicts[i]) {
         case Draw::kAccepted:
           ++c.accepted;
           set.grasps.push_back(grasps[i]);
+          if (free[i]) {
+            ++c.targets;
+            set.targets.push_back(grasps[i]);
+          }
           break;
         case Draw::kNoExit:
           ++c.no_exit;
@@ -154,7 +165,7 @@ SampleSet SampleGrasps(const ObjectModel& object, const Eigen::Isometry3d& X_WO,
       }
     }
   }
-  set.exhausted = set.counts.accepted < params.num_samples;
+  set.exhausted = counted < params.n;
   return set;
 }
 

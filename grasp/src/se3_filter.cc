@@ -3,6 +3,7 @@
 // nanoflann 1.4's dynamic index leaves a bounding box unset until its first build, which
 // GCC 12 flags once inlined here; the box is always built before it is read.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <cmath>
 #include <nanoflann.hpp>
 
 #include "ge/core/geometry.h"
@@ -35,8 +36,14 @@ double GraspAngle(const Eigen::Isometry3d& X_OA, const Eigen::Isometry3d& X_OB) 
 }
 
 bool TooClose(const GraspRecord& a, const GraspRecord& b, const FilterParams& params) {
-  return (a.X_OG.translation() - b.X_OG.translation()).norm() < params.distance &&
-         GraspAngle(a.X_OG, b.X_OG) < params.angle;
+  const Eigen::Vector3d d = a.X_OG.translation() - b.X_OG.translation();
+  if (params.shape == "ball") {
+    return d.norm() < params.distance && GraspAngle(a.X_OG, b.X_OG) < params.angle;
+  }
+  if (d.cwiseAbs().maxCoeff() >= params.distance) return false;
+  const Eigen::AngleAxisd ra(a.X_OG.linear()), rb(b.X_OG.linear());
+  return (ra.axis() - rb.axis()).cwiseAbs().maxCoeff() < 2 * std::sin(params.angle / 4) &&
+         std::abs(ra.angle() - rb.angle()) < params.angle;
 }
 
 std::vector<GraspRecord> FilterSe3(const std::vector<GraspRecord>& grasps,
@@ -45,7 +52,9 @@ std::vector<GraspRecord> FilterSe3(const std::vector<GraspRecord>& grasps,
   KeptPoints kept_points;
   KdTree tree(3, kept_points, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   std::vector<std::pair<size_t, double>> near;
-  const double radius_sq = params.distance * params.distance;
+  // The box's corners lie sqrt(3) times its half-width away.
+  const double radius = params.shape == "ball" ? params.distance : std::sqrt(3.0) * params.distance;
+  const double radius_sq = radius * radius;
   for (const GraspRecord& grasp : grasps) {
     const Eigen::Vector3d p = grasp.X_OG.translation();
     nanoflann::RadiusResultSet<double, size_t> result(radius_sq, near);

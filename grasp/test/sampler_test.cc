@@ -1,6 +1,7 @@
 #include "ge/grasp/sampler.h"
 
 #include "ge/core/geometry.h"
+#include "ge/core/reference.h"
 #include "gtest/gtest.h"
 
 namespace ge::grasp {
@@ -8,9 +9,11 @@ namespace {
 
 ObjectModel Box() { return MakeObjectModel("box", MakeBoxMesh({0.04, 0.06, 0.08}), 1, 0.5); }
 
+// n samples.
 SamplerParams Params(std::int64_t n) {
   SamplerParams p;
-  p.num_samples = n;
+  p.n = n;
+  p.count = "samples";
   return p;
 }
 
@@ -87,6 +90,63 @@ TEST(SamplerTest, ImpossibleConeExhaustsTheBudget) {
   const SampleSet set = SampleGrasps(Box(), Eigen::Isometry3d::Identity(), cone, p, 0.1, 1, 1);
   EXPECT_TRUE(set.exhausted);
   EXPECT_EQ(set.counts.draws, 200);
+}
+
+// A 40 x 60 x 80 mm box standing on a table (z = 0), grasped by the standard jaws.
+struct BoxOnTable {
+  ObjectModel box = Box();
+  Eigen::Isometry3d X_WO{Eigen::Translation3d(0, 0, 0.04)};
+  Environment table{{Plane{Eigen::Vector3d::UnitZ(), 0}}, {}, {}, "", std::nullopt, {}};
+  collision::GripperGeometry gripper{ReferenceGrippers()[0]};
+  TargetChecker checker{box, X_WO, table, gripper, 0.01};
+};
+
+TEST(SamplerTest, WithACheckerTheTargetsAreTheFreeSamplesInOrder) {
+  const BoxOnTable scene;
+  const SampleSet set =
+      SampleGrasps(scene.box, scene.X_WO, AnyDirection(), Params(400), 0.1, 4, 2, &scene.checker);
+  ASSERT_EQ(set.grasps.size(), 400u);
+  std::vector<std::int64_t> free_ids;
+  for (const GraspRecord& g : set.grasps) {
+    if (!scene.checker.Collides(g)) free_ids.push_back(g.id);
+  }
+  std::vector<std::int64_t> target_ids;
+  for (const GraspRecord& g : set.targets) target_ids.push_back(g.id);
+  EXPECT_EQ(target_ids, free_ids);
+  EXPECT_EQ(set.counts.targets, static_cast<std::int64_t>(set.targets.size()));
+  // Every approach from below has the jaws in the table: some samples are not targets.
+  EXPECT_LT(set.targets.size(), set.grasps.size());
+  EXPECT_GT(set.targets.size(), 0u);
+}
+
+TEST(SamplerTest, CountingTargetsStopsAtTheNthTargetAndMatchesTheSampleRun) {
+  const BoxOnTable scene;
+  SamplerParams p = Params(150);
+  p.count = "targets";
+  const SampleSet by_targets =
+      SampleGrasps(scene.box, scene.X_WO, AnyDirection(), p, 0.1, 4, 2, &scene.checker);
+  ASSERT_EQ(by_targets.targets.size(), 150u);
+  EXPECT_FALSE(by_targets.exhausted);
+  // The last draw is the 150th target: the same draws counted as samples give the same set.
+  EXPECT_EQ(by_targets.grasps.back().id, by_targets.targets.back().id);
+  const SampleSet by_samples = SampleGrasps(
+      scene.box, scene.X_WO, AnyDirection(),
+      Params(static_cast<std::int64_t>(by_targets.grasps.size())), 0.1, 4, 1, &scene.checker);
+  ASSERT_EQ(by_samples.targets.size(), 150u);
+  EXPECT_EQ(by_samples.counts.draws, by_targets.counts.draws);
+  for (size_t i = 0; i < 150; ++i) EXPECT_EQ(by_samples.targets[i].id, by_targets.targets[i].id);
+}
+
+TEST(SamplerTest, CountingTargetsReportsTheShortfallWhenTheBudgetRunsOut) {
+  const BoxOnTable scene;
+  SamplerParams p = Params(50);
+  p.count = "targets";
+  p.max_draws_per_sample = 1;  // 50 draws: fewer than 50 of them can be targets
+  const SampleSet set =
+      SampleGrasps(scene.box, scene.X_WO, AnyDirection(), p, 0.1, 4, 2, &scene.checker);
+  EXPECT_TRUE(set.exhausted);
+  EXPECT_EQ(set.counts.draws, 50);
+  EXPECT_LT(set.targets.size(), 50u);
 }
 
 }  // namespace

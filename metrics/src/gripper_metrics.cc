@@ -30,15 +30,17 @@ void DemandReasonMatchesOutcome(const EpisodeRecord& episode) {
 
 GripperMetrics ComputeGripperMetrics(const std::vector<EpisodeRecord>& episodes,
                                      std::int64_t num_filtered_targets,
-                                     std::int64_t num_filtered_samples) {
+                                     std::int64_t num_filtered_samples, std::int64_t num_covered) {
   GE_DEMAND(num_filtered_targets >= 0);
   GE_DEMAND(num_filtered_samples >= 0);
+  GE_DEMAND(num_covered >= 0);
   GE_DEMAND(static_cast<std::int64_t>(episodes.size()) <= num_filtered_targets);
 
   GripperMetrics metrics;
   MetricCounts& counts = metrics.counts;
   counts.num_filtered_targets = num_filtered_targets;
   counts.num_filtered_samples = num_filtered_samples;
+  counts.num_covered = num_covered;
   counts.num_unrecorded = num_filtered_targets - static_cast<std::int64_t>(episodes.size());
 
   std::unordered_set<std::int64_t> seen_ids;
@@ -65,14 +67,15 @@ GripperMetrics ComputeGripperMetrics(const std::vector<EpisodeRecord>& episodes,
     }
   }
 
+  // The coverage filter only removes held grasps.
+  GE_DEMAND(num_covered <= counts.num_success + counts.num_interference);
   const std::int64_t judged_targets = num_filtered_targets - counts.num_unstable;
   if (judged_targets > 0) {
     metrics.success_ratio =
         static_cast<double>(counts.num_success) / static_cast<double>(judged_targets);
   }
   if (num_filtered_samples > 0) {
-    metrics.coverage = static_cast<double>(counts.num_success + counts.num_interference) /
-                       static_cast<double>(num_filtered_samples);
+    metrics.coverage = static_cast<double>(num_covered) / static_cast<double>(num_filtered_samples);
   }
   if (!success_epsilons.empty()) {
     metrics.wrench = Mean(success_epsilons);

@@ -8,6 +8,7 @@
 
 #include "episode_writer.h"
 #include "ge/core/parallel.h"
+#include "ge/grasp/se3_filter.h"
 #include "ge/planning/approach_planner.h"
 #include "ge/sim/grasp_sim.h"
 #include "ge/store/store.h"
@@ -174,20 +175,33 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
 
   for (const TargetCost& cost : costs) e.simulated_steps += cost.steps;
   e.approach = SummarizeApproaches(costs);
-  for (const auto& episode : episodes) {
-    if (episode) {
-      e.episodes.push_back(*episode);
-    } else {
+  std::vector<GraspRecord> held;
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!episodes[i]) {
       e.complete = false;
+      continue;
+    }
+    e.episodes.push_back(*episodes[i]);
+    const Outcome outcome = episodes[i]->outcome;
+    if (outcome == Outcome::kSuccess || outcome == Outcome::kInterference) {
+      held.push_back(targets[i]);
     }
   }
+  e.covered = grasp::FilterSe3(held, task.coverage_filter);
   e.seconds["episodes"] = clock.Seconds();
-  // A run interrupted just after closing its episodes has the stage already.
-  if (store && e.complete && !store::FindStage(store->Stages(run), store::kEpisodesStage)) {
-    store->FinishEpisodes(run, e.seconds["episodes"]);
+  // A run interrupted just after closing its episodes has these stages already.
+  if (store && e.complete) {
+    const std::vector<store::StageInfo> stages = store->Stages(run);
+    if (!store::FindStage(stages, store::kCoveredDatabase)) {
+      store->WriteGraspStage(run, store::kCoveredDatabase, e.covered, 0);
+    }
+    if (!store::FindStage(stages, store::kEpisodesStage)) {
+      store->FinishEpisodes(run, e.seconds["episodes"]);
+    }
   }
   e.metrics = metrics::ComputeGripperMetrics(
-      e.episodes, n, static_cast<std::int64_t>(e.databases.filtered_samples.size()));
+      e.episodes, n, static_cast<std::int64_t>(e.databases.filtered_samples.size()),
+      static_cast<std::int64_t>(e.covered.size()));
   return e;
 }
 

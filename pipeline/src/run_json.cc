@@ -1,5 +1,6 @@
 #include "ge/pipeline/run_json.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace ge::pipeline {
@@ -10,6 +11,10 @@ std::string Seconds(double s) {
   char text[32];
   std::snprintf(text, sizeof text, "%g s", s);
   return text;
+}
+
+nlohmann::ordered_json FilterJson(const FilterParams& f) {
+  return {{"distance_m", f.distance}, {"angle_deg", f.angle * 180 / M_PI}, {"shape", f.shape}};
 }
 
 }  // namespace
@@ -26,6 +31,22 @@ nlohmann::ordered_json MapJson(const OccupancyMap& map) {
           {"resolution_m", map.resolution},
           {"occupied_voxels", map.VoxelCount()},
           {"cells", map.cells.size()}};
+}
+
+nlohmann::ordered_json GraspSettingsJson(const TaskSpec& task) {
+  const SamplerParams& s = task.sampling;
+  return {{"sampling",
+           {{"n", s.n},
+            {"count", s.count},
+            {"normal_tolerance_deg", s.normal_tolerance * 180 / M_PI},
+            {"clearance_m", s.clearance},
+            {"max_draws_per_sample", s.max_draws_per_sample}}},
+          {"target_check",
+           "the open gripper against the part and every fixed obstacle (planes, boxes, fixed "
+           "meshes, the scanned map); movable neighbours are left to the planner and the "
+           "interference measure"},
+          {"filter", FilterJson(task.filter)},
+          {"coverage_filter", FilterJson(task.coverage_filter)}};
 }
 
 nlohmann::ordered_json CountsJson(const GraspDatabases& db) {

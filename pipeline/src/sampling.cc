@@ -39,23 +39,21 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
   };
   {
     const Stopwatch clock;
+    const collision::GripperGeometry geometry(gripper);
+    const grasp::TargetChecker checker(task, geometry);
     grasp::SampleSet set = grasp::SampleGrasps(task.object, task.X_WO, task.approach, task.sampling,
-                                               gripper.max_opening, seed, threads);
+                                               gripper.max_opening, seed, threads, &checker);
     db.samples = std::move(set.grasps);
+    db.targets = std::move(set.targets);
     db.sampler = set.counts;
     db.sampler_exhausted = set.exhausted;
     record("samples", db.samples, clock);
+    // The targets are checked as they are drawn: their time is in the samples stage.
+    record("targets", db.targets, Stopwatch());
   }
   {
     const Stopwatch clock;
-    const collision::GripperGeometry geometry(gripper);
-    const grasp::TargetChecker checker(task.object, geometry, task.sampling.clearance);
-    db.targets = grasp::FindTargets(db.samples, checker, threads);
-    record("targets", db.targets, clock);
-  }
-  {
-    const Stopwatch clock;
-    db.filtered_samples = grasp::FilterSe3(db.samples, task.filter);
+    db.filtered_samples = grasp::FilterSe3(db.samples, task.coverage_filter);
     record("filtered_samples", db.filtered_samples, clock);
   }
   {

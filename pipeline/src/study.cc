@@ -94,8 +94,8 @@ store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int t
   nlohmann::ordered_json settings = {{"task_file", study.task_files[item.task]},
                                      {"gripper_file", study.gripper_files[item.gripper]},
                                      {"seed", item.seed},
-                                     {"num_samples", task.sampling.num_samples},
                                      {"threads", threads}};
+  settings.update(GraspSettingsJson(task));
   settings["simulation"] = SimulationJson(task.simulation, EvaluationOptions().wrench);
   settings["map"] = MapJson(task.environment.map);
   return {"study", task.name, study.grippers[item.gripper].name, item.seed, settings.dump()};

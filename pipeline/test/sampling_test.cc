@@ -13,7 +13,7 @@ namespace {
 TaskSpec CubeTask() {
   TaskSpec task;
   task.object = MakeObjectModel("cube", MakeBoxMesh({0.04, 0.04, 0.04}), 1, 0.5);
-  task.sampling.num_samples = 400;
+  task.sampling.n = 400;
   return task;
 }
 

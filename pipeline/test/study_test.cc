@@ -75,7 +75,7 @@ class RecordingProgress : public StudyProgress {
 TEST(RunStudyTest, RunsItsShardOnceAndReportsEachStep) {
   const testing::TempDir dir;
   StudySpec study = SmallStudy(dir, "2");
-  study.tasks[0].sampling.num_samples = 30;
+  study.tasks[0].sampling.n = 30;
   auto db = store::Store::Open(dir.Path("study.sqlite"));
   RecordingProgress progress;
   StudyRunOptions options;

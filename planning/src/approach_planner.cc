@@ -21,9 +21,8 @@
 #include <mutex>
 #include <optional>
 
-#include "ge/collision/collision_world.h"
 #include "ge/collision/gripper_geometry.h"
-#include "ge/collision/ray_caster.h"
+#include "ge/collision/solid_world.h"
 #include "ge/core/error.h"
 #include "ge/core/geometry.h"
 #include "ge/core/random.h"
@@ -260,23 +259,9 @@ class ApproachPlanner::Impl {
     // OMPL logs every solve at INFO; the outcome is in the result instead.
     std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
 
-    for (const Plane& plane : task.environment.planes) {
-      world_.Add(collision::Shape::FromPlane(plane), Pose::Identity());
-    }
-    for (const Box& box : task.environment.boxes) {
-      world_.Add(collision::Shape::FromBox(box.size), box.X_WB);
-    }
-    if (!task.environment.map.empty()) {
-      world_.Add(collision::Shape::FromOccupancy(task.environment.map), Pose::Identity());
-    }
-    auto add_mesh = [&](const TriangleMesh& mesh, const Pose& X_WM) {
-      world_.Add(collision::Shape::FromMesh(mesh), X_WM);
-      casters_.emplace_back(mesh);
-      X_MW_.push_back(X_WM.inverse());
-    };
-    for (const StaticMesh& m : task.environment.meshes) add_mesh(m.mesh, m.X_WM);
-    for (const Neighbour& n : task.neighbours) add_mesh(n.object.mesh, n.X_WN);
-    add_mesh(task.object.mesh, task.X_WO);
+    solids_.AddEnvironment(task.environment);
+    for (const Neighbour& n : task.neighbours) solids_.AddMesh(n.object.mesh, n.X_WN);
+    solids_.AddMesh(task.object.mesh, task.X_WO);
 
     // Reach: the farthest gripper point from the TCP, fully open.
     const Eigen::AlignedBox3d jaw_box = JawMesh(gripper).Bounds();
@@ -306,7 +291,7 @@ class ApproachPlanner::Impl {
   }
 
   bool Clear(const Pose& X_WG, double opening) const {
-    return !world_.Collides(geometry_.Place(X_WG, opening));
+    return !solids_.Collides(geometry_.Place(X_WG, opening));
   }
 
   // Valid for a path's interior: continuity from a valid end rules out the enclosed case.
@@ -317,13 +302,7 @@ class ApproachPlanner::Impl {
   // A path's ends can lie wholly inside a mesh (the part, a neighbour), which the surface
   // collision test misses.
   bool Enclosed(const Pose& X_WG, double opening) const {
-    const std::vector<Eigen::Vector3d> points = geometry_.InteriorPoints(X_WG, opening);
-    for (size_t i = 0; i < casters_.size(); ++i) {
-      for (const Eigen::Vector3d& p_W : points) {
-        if (casters_[i].Contains(X_MW_[i] * p_W)) return true;
-      }
-    }
-    return false;
+    return solids_.Encloses(geometry_.InteriorPoints(X_WG, opening));
   }
 
   bool EndValid(const Pose& X_WG, double opening) const {
@@ -490,10 +469,8 @@ class ApproachPlanner::Impl {
   double cone_angle_;
   double distance_;
   double clearance_;
-  collision::CollisionWorld world_;
+  collision::SolidWorld solids_;
   collision::GripperGeometry geometry_;
-  std::vector<collision::RayCaster> casters_;
-  std::vector<Pose> X_MW_;
   double reach_{0};
   std::vector<Eigen::Vector3d> start_directions_;
 };

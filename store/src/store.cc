@@ -19,7 +19,7 @@ namespace {
 // of its tables.
 constexpr int kApplicationId = 0x47457661;
 // Bump on any schema change: files of another version are rejected, not misread.
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 // A writer holds the lock for one stage (tens of ms). Dozens of parallel evaluations on one
 // file can queue for seconds, and failing a study over contention is worse than waiting.
 constexpr int kBusyTimeoutMs = 60'000;

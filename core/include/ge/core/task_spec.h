@@ -51,7 +51,8 @@ struct TaskSpec {
   ApproachSpec approach;
   Thresholds thresholds;
   SamplerParams sampling;
-  FilterParams filter;
+  FilterParams filter;                                     // the episodes' prefilter
+  FilterParams coverage_filter{FilterParams::Coverage()};  // C's
   SimParams simulation;
   PlanningParams planning;
   std::uint64_t seed{0};

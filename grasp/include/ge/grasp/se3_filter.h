@@ -12,7 +12,7 @@ namespace ge::grasp {
 double GraspAngle(const Eigen::Isometry3d& X_OA, const Eigen::Isometry3d& X_OB);
 
 /// True when two grasps are closer than the filter allows: TCPs within `distance` AND
-/// orientations within `angle`.
+/// orientations within `angle`, in the filter's shape (FilterParams::shape).
 bool TooClose(const GraspRecord& a, const GraspRecord& b, const FilterParams& params);
 
 /// SE(3) un-biasing (SPEC §2.3): walks the grasps in order and keeps each one unless a

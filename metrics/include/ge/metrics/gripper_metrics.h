@@ -14,7 +14,8 @@ namespace ge::metrics {
 /// What the metrics were computed from.
 struct MetricCounts {
   std::int64_t num_filtered_targets{0};
-  std::int64_t num_filtered_samples{0};
+  std::int64_t num_filtered_samples{0};  // by the coverage filter
+  std::int64_t num_covered{0};  // held targets (success, interference) by the coverage filter
   std::int64_t num_success{0};
   std::int64_t num_interference{0};
   std::int64_t num_failure{0};     // recorded failures (including recorded unreachable ones)
@@ -31,8 +32,9 @@ struct GripperMetrics {
   // S = N_success / (N_filtered_targets - N_unstable); nullopt with no targets or when all
   // were unstable. Unrecorded targets count as failures.
   std::optional<double> success_ratio;
-  // C = (N_success + N_interference) / N_filtered_samples; nullopt with no samples. Not
-  // clamped: the two databases are filtered separately, so it can exceed 1.
+  // C = N_covered / N_filtered_samples: the held targets and the samples, each thinned by
+  // the coverage filter; nullopt with no samples. Not clamped: the two databases are
+  // filtered separately, so it can exceed 1.
   std::optional<double> coverage;
   // W = mean epsilon over successes; nullopt with none.
   std::optional<double> wrench;
@@ -48,7 +50,7 @@ struct GripperMetrics {
 /// unstable) and a finite, non-negative epsilon on every success.
 GripperMetrics ComputeGripperMetrics(const std::vector<EpisodeRecord>& episodes,
                                      std::int64_t num_filtered_targets,
-                                     std::int64_t num_filtered_samples);
+                                     std::int64_t num_filtered_samples, std::int64_t num_covered);
 
 /// One metric over repeated runs (seeds).
 struct Spread {

@@ -44,6 +44,8 @@ struct ApproachSummary {
 struct Evaluation {
   GraspDatabases databases;
   std::vector<EpisodeRecord> episodes;  // one per filtered target, in target order
+  /// The held targets (success or interference) left by the coverage filter: C's numerator.
+  std::vector<GraspRecord> covered;
   /// False when stopped early: `episodes` then lacks some targets, and the metrics
   /// count those as failures.
   bool complete{true};

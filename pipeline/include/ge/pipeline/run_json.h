@@ -19,6 +19,9 @@ std::string Hex64(std::uint64_t value);
 /// The scanned map of a task's environment (null for none): its source, resolution and
 /// occupied voxels.
 nlohmann::ordered_json MapJson(const OccupancyMap& map);
+/// How the grasp databases were built: the sampler's N and what it counts, the target
+/// check, the episodes' prefilter and the coverage filter.
+nlohmann::ordered_json GraspSettingsJson(const TaskSpec& task);
 /// The counts of every grasp database and of the sampler's draws.
 nlohmann::ordered_json CountsJson(const GraspDatabases& db);
 /// The simulation settings and the models behind the verdicts.

@@ -20,14 +20,14 @@ namespace ge::pipeline {
 struct GraspDatabases {
   std::vector<GraspRecord> samples;
   std::vector<GraspRecord> targets;
-  std::vector<GraspRecord> filtered_samples;
-  std::vector<GraspRecord> filtered_targets;
+  std::vector<GraspRecord> filtered_samples;  // by the coverage filter: C's denominator
+  std::vector<GraspRecord> filtered_targets;  // by the prefilter: the episodes' targets
   grasp::SamplerCounts sampler;
   bool sampler_exhausted{false};
   std::map<std::string, double> seconds;  // wall time per stage
 };
 
-/// Samples -> targets -> SE(3) filter (SPEC §2.1-2.3), each stage written to `store` (when
+/// Samples and targets -> SE(3) filters (SPEC §2.1-2.3), each stage written to `store` (when
 /// not null) under `run` in one transaction as soon as it is done. Stages the run already
 /// has (a resumed run) are not written again; a stored stage whose size differs from the
 /// one built now throws std::runtime_error.

@@ -15,10 +15,15 @@ namespace ge::store {
 /// Run kinds BeginRun accepts.
 inline constexpr std::array<std::string_view, 3> kRunKinds{"sample", "evaluate", "study"};
 
-/// Grasp databases WriteGraspStage and ReadGrasps accept (SPEC §2.1–2.3). The outcome
-/// databases of SPEC §3 (successes, failures, …) are `episodes` rows selected by outcome.
-inline constexpr std::array<std::string_view, 4> kGraspDatabases{
-    "samples", "targets", "filtered_samples", "filtered_targets"};
+/// Grasp databases WriteGraspStage and ReadGrasps accept (SPEC §2.1–2.3): the samples
+/// and targets, the samples by the coverage filter, the targets by the prefilter, and the
+/// held targets by the coverage filter (C's numerator). The outcome databases of SPEC §3
+/// (successes, failures, …) are `episodes` rows selected by outcome.
+inline constexpr std::array<std::string_view, 5> kGraspDatabases{
+    "samples", "targets", "filtered_samples", "filtered_targets", "covered"};
+
+/// The database of held targets after the coverage filter, written once the episodes are.
+inline constexpr std::string_view kCoveredDatabase{"covered"};
 
 /// The stage name FinishEpisodes records.
 inline constexpr std::string_view kEpisodesStage{"episodes"};
