@@ -90,6 +90,14 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
         static_cast<long long>(a.planned), static_cast<long long>(a.unreachable),
         1e3 * a.median_seconds, 1e3 * a.p90_seconds, 100 * a.share);
   }
+  for (const Scored& s : scored) {
+    const pipeline::GraspDatabases& db = s.evaluation.databases;
+    if (!db.sampler_exhausted) continue;
+    std::printf("%-20s note: the draw budget (%lld draws) ran out at %zu of %lld %s\n",
+                s.row.gripper.c_str(), static_cast<long long>(db.sampler.draws),
+                task.sampling.CountsTargets() ? db.targets.size() : db.samples.size(),
+                static_cast<long long>(task.sampling.n), task.sampling.count.c_str());
+  }
 }
 
 // The task the options name, with --samples and --approach applied. Throws InputError for

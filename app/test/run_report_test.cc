@@ -13,6 +13,7 @@ RunRow BeltRow(std::uint64_t seed, std::optional<double> s) {
   m.wrench_top20 = 0.5;
   m.counts.num_success = 2;
   m.counts.num_interference = 1;
+  m.counts.num_covered = 2;
   m.counts.num_failure = 3;
   m.counts.num_unstable = 1;
   m.counts.by_reason = {
@@ -23,7 +24,8 @@ RunRow BeltRow(std::uint64_t seed, std::optional<double> s) {
 }
 
 constexpr char kAllCounts[] =
-    "draws,filtered_targets,episodes,success,interference,failure,unstable,missed,dropped,"
+    "draws,filtered_targets,episodes,success,interference,covered,failure,unstable,missed,"
+    "dropped,"
     "slipped,low_wrench,fixed_collision,blocked,unreachable";
 
 TEST(RunReportTest, TheRowHoldsTheSummarysIntegersThenTheOutcomesAndEveryReason) {
@@ -35,7 +37,7 @@ TEST(RunReportTest, TheRowHoldsTheSummarysIntegersThenTheOutcomesAndEveryReason)
     values.push_back(value);
   }
   EXPECT_EQ(names, kAllCounts);  // sampler_exhausted is no count
-  EXPECT_EQ(values, (std::vector<std::int64_t>{40, 7, 7, 2, 1, 3, 1, 2, 0, 0, 0, 0, 0, 1}));
+  EXPECT_EQ(values, (std::vector<std::int64_t>{40, 7, 7, 2, 1, 2, 3, 1, 2, 0, 0, 0, 0, 0, 1}));
   EXPECT_EQ(row.metrics.seed, 3u);
   EXPECT_FALSE(row.metrics.C);
 }
@@ -45,8 +47,8 @@ TEST(RunReportTest, CsvHasEveryCountOrTheOnesNamed) {
   // 0.1 is written with 17 significant digits, so that it reads back as the same double.
   EXPECT_EQ(RunsCsv(rows), std::string("task,gripper,seed,S,C,W,W20,") + kAllCounts +
                                "\n"
-                               "belt,a_standard,3,0.5,,0.25,0.5,40,7,7,2,1,3,1,2,0,0,0,0,0,1\n"
-                               "belt,a_standard,4,0.10000000000000001,,0.25,0.5,40,7,7,2,1,3,1,2,"
+                               "belt,a_standard,3,0.5,,0.25,0.5,40,7,7,2,1,2,3,1,2,0,0,0,0,0,1\n"
+                               "belt,a_standard,4,0.10000000000000001,,0.25,0.5,40,7,7,2,1,2,3,1,2,"
                                "0,0,0,0,0,1\n");
   EXPECT_EQ(RunsCsv(rows, {"success", "draws"}),
             "task,gripper,seed,S,C,W,W20,success,draws\n"
@@ -59,7 +61,7 @@ TEST(RunReportTest, JsonHasTheRowsFieldsWithNullForUndefined) {
   EXPECT_EQ(RunJson(BeltRow(3, std::nullopt)).dump(),
             "{\"task\":\"belt\",\"gripper\":\"a_standard\",\"seed\":3,\"S\":null,\"C\":null,"
             "\"W\":0.25,\"W20\":0.5,\"counts\":{\"draws\":40,\"filtered_targets\":7,\"episodes\":7,"
-            "\"success\":2,\"interference\":1,\"failure\":3,\"unstable\":1,\"missed\":2,"
+            "\"success\":2,\"interference\":1,\"covered\":2,\"failure\":3,\"unstable\":1,\"missed\":2,"
             "\"dropped\":0,\"slipped\":0,\"low_wrench\":0,\"fixed_collision\":0,\"blocked\":0,"
             "\"unreachable\":1}}");
 }

@@ -35,13 +35,21 @@ std::vector<GraspRecord> Grasps(int n) {
   return grasps;
 }
 
-// A complete study run of 4 filtered targets and `samples` filtered samples.
+// A complete study run of 4 filtered targets and `samples` filtered samples; the coverage
+// filter keeps every held target.
 void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, int draws,
             int samples, const std::vector<EpisodeRecord>& episodes) {
   const std::int64_t run = db->BeginRun({"study", "t", gripper, seed, "{}"});
   db->WriteGraspStage(run, "filtered_samples", Grasps(samples), 0);
   db->WriteGraspStage(run, "filtered_targets", Grasps(4), 0);
   db->AppendEpisodes(run, episodes);
+  std::vector<GraspRecord> held;
+  for (const EpisodeRecord& e : episodes) {
+    if (e.outcome == Outcome::kSuccess || e.outcome == Outcome::kInterference) {
+      held.push_back(Grasps(4)[e.grasp_id]);
+    }
+  }
+  db->WriteGraspStage(run, store::kCoveredDatabase, held, 0);
   db->FinishEpisodes(run, 0);
   db->FinishRun(run, nlohmann::ordered_json{{"counts",
                                              {{"draws", draws},
@@ -86,19 +94,21 @@ TEST(StudyReportTest, MetricsAreMeansAndSdsOverTheSeedsInTheStore) {
             "task,gripper,seeds,S_mean,S_sd,C_mean,C_sd,W_mean,W_sd,W20_mean,W20_sd,draws_mean,"
             "draws_sd,filtered_samples_mean,filtered_samples_sd,filtered_targets_mean,"
             "filtered_targets_sd,episodes_mean,episodes_sd,success_mean,success_sd,"
-            "interference_mean,interference_sd,failure_mean,failure_sd,unstable_mean,unstable_sd,"
+            "interference_mean,interference_sd,covered_mean,covered_sd,failure_mean,failure_sd,"
+            "unstable_mean,unstable_sd,"
             "missed_mean,missed_sd,dropped_mean,dropped_sd,slipped_mean,slipped_sd,"
             "low_wrench_mean,low_wrench_sd,fixed_collision_mean,fixed_collision_sd,blocked_mean,"
             "blocked_sd,unreachable_mean,unreachable_sd\n"
             "t,a,2,0.375,0.17677669529663689,0.5,0.35355339059327379,0.3125,0.088388347648318447,"
             "0.375,0.17677669529663689,11,1.4142135623730951,4,0,4,0,4,0,1.5,0.70710678118654757,"
-            "0.5,0.70710678118654757,2,1.4142135623730951,0,0,1,0,0.5,0.70710678118654757,0,0,"
+            "0.5,0.70710678118654757,2,1.4142135623730951,2,1.4142135623730951,0,0,1,0,0.5,"
+            "0.70710678118654757,0,0,"
             "0.5,0.70710678118654757,0,0,0,0,0,0\n"
-            "t,b,1,0,0,0,0,,,,,8,0,2,0,4,0,4,0,0,0,0,0,4,0,0,0,4,0,0,0,0,0,0,0,0,0,0,0,0,0\n");
+            "t,b,1,0,0,0,0,,,,,8,0,2,0,4,0,4,0,0,0,0,0,0,0,4,0,0,0,4,0,0,0,0,0,0,0,0,0,0,0,0,0\n");
   const std::string runs = ReadFile(dir.Path("out/runs.csv"));
   EXPECT_EQ(runs.substr(0, runs.find('\n')),
             "task,gripper,seed,S,C,W,W20,draws,filtered_samples,filtered_targets,episodes,"
-            "success,interference,failure,unstable,missed,dropped,slipped,low_wrench,"
+            "success,interference,covered,failure,unstable,missed,dropped,slipped,low_wrench,"
             "fixed_collision,blocked,unreachable");
   EXPECT_THAT(runs, HasSubstr("\nt,b,1,0,0,,,8,2,4,4,0,0,4,0,4,0,0,0,0,0,0\n"));
   ASSERT_EQ(report.tasks.size(), 1u);

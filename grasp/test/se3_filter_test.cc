@@ -40,16 +40,24 @@ TEST(Se3FilterTest, KeepsTheFirstOfNearbyGraspsOnly) {
   EXPECT_EQ(kept[2].id, 3);
 }
 
-TEST(Se3FilterTest, RandomGraspsEndPairwiseApartAndMatchBruteForce) {
+// Positions uniform in a 50 mm cube; orientations from normalised uniform quaternions.
+std::vector<GraspRecord> RandomGrasps(int n, std::uint64_t seed) {
   std::vector<GraspRecord> grasps;
-  Rng rng(5, 0);
-  for (int i = 0; i < 3000; ++i) {
+  Rng rng(seed, 0);
+  for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p(rng.Uniform(0, 0.05), rng.Uniform(0, 0.05), rng.Uniform(0, 0.05));
     const Eigen::Quaterniond q(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1),
                                rng.Uniform(-1, 1));
     grasps.push_back(At(i, p, q.normalized().toRotationMatrix()));
   }
-  const FilterParams params{0.01, 0.5};
+  return grasps;
+}
+
+class Se3FilterShapeTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Se3FilterShapeTest, RandomGraspsEndPairwiseApartAndMatchBruteForce) {
+  const std::vector<GraspRecord> grasps = RandomGrasps(3000, 5);
+  const FilterParams params{0.01, 0.5, GetParam()};
   const std::vector<GraspRecord> kept = FilterSe3(grasps, params);
   ASSERT_GT(kept.size(), 10u);
   ASSERT_LT(kept.size(), grasps.size());
@@ -67,6 +75,44 @@ TEST(Se3FilterTest, RandomGraspsEndPairwiseApartAndMatchBruteForce) {
   }
   ASSERT_EQ(kept.size(), expected.size());
   for (size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(kept[i].id, expected[i].id);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, Se3FilterShapeTest, ::testing::Values("ball", "box"));
+
+TEST(Se3FilterTest, TheBoxComparesEachPositionAxisAndTheAxisAngleComponents) {
+  const FilterParams box{0.005, 0.2618, "box"};
+  const GraspRecord a = At(0, {0, 0, 0}, RotZ(0.3));
+  // 4 mm along each axis: outside the 5 mm ball (6.9 mm away), inside the box.
+  EXPECT_TRUE(TooClose(a, At(1, {0.004, 0.004, 0.004}, RotZ(0.3)), box));
+  EXPECT_FALSE(TooClose(a, At(1, {0.004, 0.004, 0.004}, RotZ(0.3)), {0.005, 0.2618, "ball"}));
+  EXPECT_FALSE(TooClose(a, At(1, {0.0051, 0, 0}, RotZ(0.3)), box));
+  // Same axis, angles 0.2 rad apart: within 15 deg; 0.27 rad apart: not.
+  EXPECT_TRUE(TooClose(a, At(1, {0, 0, 0}, RotZ(0.5)), box));
+  EXPECT_FALSE(TooClose(a, At(1, {0, 0, 0}, RotZ(0.57)), box));
+  // The jaws swapped (half a turn about the approach) is another grasp for the box.
+  EXPECT_FALSE(TooClose(a, At(1, {0, 0, 0}, RotZ(0.3 + M_PI)), box));
+  // Same angle, axes 0.2 apart in x: above 2 sin(15 deg / 4) = 0.1308.
+  const Eigen::Matrix3d tilted =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 0, 1).normalized()).toRotationMatrix();
+  EXPECT_FALSE(TooClose(a, At(1, {0, 0, 0}, tilted), box));
+}
+
+TEST(Se3FilterTest, TheBallDoesNotDependOnThePartFrameAndTheBoxDoes) {
+  // The same grasps written in a part frame turned by R: the ball keeps exactly the same
+  // grasps, since distances and relative rotations do not change; the box's axis-angle
+  // components do.
+  const std::vector<GraspRecord> grasps = RandomGrasps(3000, 6);
+  const Eigen::Isometry3d R(Eigen::AngleAxisd(1.1, Eigen::Vector3d(1, 2, 3).normalized()));
+  std::vector<GraspRecord> turned = grasps;
+  for (GraspRecord& g : turned) g.X_OG = R * g.X_OG;
+  auto ids = [](const std::vector<GraspRecord>& kept) {
+    std::vector<std::int64_t> out;
+    for (const GraspRecord& g : kept) out.push_back(g.id);
+    return out;
+  };
+  const FilterParams ball{0.01, 0.5, "ball"}, box{0.01, 0.5, "box"};
+  EXPECT_EQ(ids(FilterSe3(grasps, ball)), ids(FilterSe3(turned, ball)));
+  EXPECT_NE(ids(FilterSe3(grasps, box)), ids(FilterSe3(turned, box)));
 }
 
 TEST(Se3FilterTest, ZeroDistanceKeepsEverything) {

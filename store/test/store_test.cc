@@ -410,7 +410,7 @@ TEST_F(StoreTest, RejectsOtherSchemaVersion) {
   PatchHeader(path_, 60, 1);
   EXPECT_THAT([&] { Store::Open(path_); },
               ThrowsMessage<InputError>(
-                  HasSubstr(path_ + ": store schema version 1, but this build reads version 2")));
+                  HasSubstr(path_ + ": store schema version 1, but this build reads version 3")));
 }
 
 TEST_F(StoreTest, RejectsMissingDirectory) {
