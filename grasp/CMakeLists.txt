@@ -9,7 +9,8 @@ target_link_libraries(ge_grasp PUBLIC ge::core ge::collision PRIVATE nanoflann::
 ge_add_test(ge_grasp_test
   test/sampler_test.cc
   test/target_check_test.cc
-  test/se3_filter_test.cc)
+  test/se3_filter_test.cc
+  test/thin_plate_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_grasp_test PRIVATE ge::grasp)
 endif()
