@@ -67,7 +67,8 @@ TEST(ThinPlateTest, DoltSamplesPinchBothPlates) {
   ApproachSpec any;
   any.cone_angle = M_PI;
   SamplerParams params;
-  params.num_samples = 10000;
+  params.n = 10000;
+  params.count = "samples";
   const SampleSet set = SampleGrasps(object, Eigen::Isometry3d::Identity(), any, params, 0.2, 1, 2);
   ASSERT_FALSE(set.exhausted);
   // The T's stem (its top face lies between z = 0.5 and 1 mm) and its bar beside the 3 mm
