@@ -33,9 +33,8 @@ std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) 
 }
 
 std::unique_ptr<btCompoundShape> MakeCompound(
-    const std::vector<std::vector<Eigen::Vector3d>>& hulls, const SimParams& p,
+    const std::vector<std::vector<Eigen::Vector3d>>& hulls, const SimParams& p, double margin,
     std::vector<std::unique_ptr<btCollisionShape>>* owned) {
-  const double margin = p.collision_margin;
   auto compound =
       std::make_unique<FixedThresholdCompound>(p.contact_threshold, static_cast<int>(hulls.size()));
   for (const std::vector<Eigen::Vector3d>& hull : hulls) {
@@ -58,17 +57,16 @@ std::unique_ptr<btCompoundShape> MakeCompound(
 }
 
 WorkspaceShapes::WorkspaceShapes(const SimModel::Data& m) {
-  object_ = MakeCompound(m.object.hulls_P, m.params, &owned_);
+  object_ = MakeCompound(m.object.hulls_P, m.params, m.params.collision_margin, &owned_);
   for (const BodySpec& n : m.neighbours) {
-    neighbours_.push_back(MakeCompound(n.hulls_P, m.params, &owned_));
+    neighbours_.push_back(MakeCompound(n.hulls_P, m.params, m.params.collision_margin, &owned_));
   }
   if (m.gripper.HasBoxJaws()) {
     // A hull of the box's corners, not a btBoxShape: with polyhedral features on both,
     // Bullet's box-versus-hull clipping missed contacts until jaws sank 5 mm into parts.
-    // The hull's margin lies outside its points, so the corners come in by the margin.
     jaw_ = AddBoxHull(0.5 * m.jaw_box_size, m.params);
   } else {
-    auto compound = MakeCompound(m.jaw_hulls_C, m.params, &owned_);
+    auto compound = MakeCompound(m.jaw_hulls_C, m.params, 0.0, &owned_);
     jaw_ = compound.get();
     owned_.push_back(std::move(compound));
   }
@@ -79,13 +77,15 @@ WorkspaceShapes::WorkspaceShapes(const SimModel::Data& m) {
 }
 
 btCollisionShape* WorkspaceShapes::AddBoxHull(const Eigen::Vector3d& half, const SimParams& p) {
-  const Eigen::Vector3d h = half - Eigen::Vector3d::Constant(p.collision_margin);
+  // At full size, as every other hull: two hulls meet at their faces (the polyhedral
+  // clipping adds no margin), so jaws of every shape close on a part where it is.
+  const Eigen::Vector3d& h = half;
   std::vector<Eigen::Vector3d> corners;
   for (int i = 0; i < 8; ++i) {
     corners.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
                          (i & 4) ? h.z() : -h.z());
   }
-  std::unique_ptr<btCompoundShape> shape = MakeCompound({corners}, p, &owned_);
+  std::unique_ptr<btCompoundShape> shape = MakeCompound({corners}, p, 0.0, &owned_);
   btCollisionShape* out = shape.get();
   owned_.push_back(std::move(shape));
   return out;

@@ -35,7 +35,7 @@ std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin);
 
 // Convex hulls with polyhedral features as one compound; the hulls go to `owned`.
 std::unique_ptr<btCompoundShape> MakeCompound(
-    const std::vector<std::vector<Eigen::Vector3d>>& hulls, const SimParams& p,
+    const std::vector<std::vector<Eigen::Vector3d>>& hulls, const SimParams& p, double margin,
     std::vector<std::unique_ptr<btCollisionShape>>* owned);
 
 // The Bullet shapes of a model, built once per workspace and shared by all its episodes.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "episode_phases.h"
 #include "ge/core/geometry.h"
 #include "ge/core/random.h"
 #include "ge/metrics/wrench_quality.h"
@@ -119,7 +120,10 @@ TEST(GraspSimTest, FollowsAGivenApproachPathAndStillLiftsTheBox) {
   // The path is longer than the straight 0.3 m, so the approach takes more steps.
   const EpisodeOutcome straight = ws.Run(TopGrasp());
   EXPECT_EQ(straight.record.outcome, Outcome::kSuccess);
-  EXPECT_GT(turning.steps, straight.steps);
+  const internal::WorkspaceShapes shapes(model.data());
+  EXPECT_GT(internal::Episode(model.data(), shapes, TopGrasp(), TurningApproach(X_WG))
+                .approach_poses.size(),
+            internal::Episode(model.data(), shapes, TopGrasp(), {}).approach_poses.size());
   // The straight line given as a path is the default approach.
   const Eigen::Isometry3d X_WGpre =
       Eigen::Translation3d(0, 0, SimParams{}.approach_distance) * X_WG;

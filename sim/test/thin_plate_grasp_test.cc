@@ -64,27 +64,14 @@ TEST(ThinPlateGraspTest, EveryReferenceJawLiftsAFiveMillimetrePlate) {
   }
 }
 
-// Jaws decomposed into hulls meet the part's hulls at their own faces: Bullet clips two
-// polyhedral hulls against each other without their margins. The jaws end where the plate's
-// faces are, a few hundredths of a mm deep, whatever the margin.
-TEST(ThinPlateGraspTest, HullJawsStopAtThePlatesFacesWhateverTheMargin) {
-  for (const char* jaw : {"b_chamfered", "e_cutout"}) {
+// Jaws and part are hulls, which Bullet clips against each other without their margins;
+// the jaws carry no margin, so against planes and boxes they are their true size too. Every
+// jaw, a box or a decomposed shape, stops at the plate's faces whatever the margin.
+TEST(ThinPlateGraspTest, EveryJawStopsAtThePlatesFacesWhateverTheMargin) {
+  for (const char* jaw : {"a_standard", "b_chamfered", "c_flat", "e_cutout"}) {
     for (double margin : {0.0005, 0.001, 0.002}) {
       const PlateGrasp g = Grasp(jaw, margin);
       EXPECT_NEAR(g.gap, kPlate, 1e-4) << jaw << ", margin " << margin;
-    }
-  }
-}
-
-// Box jaws are hulls of corners brought in by the margin, for contacts that add it (planes,
-// boxes); against the part's hulls no margin is added, so each jaw closes one margin into
-// the plate: 3 mm apart on a 5 mm plate at the default 1 mm. A known defect: this test pins
-// it until box jaws meet parts at their faces (expect kPlate then).
-TEST(ThinPlateGraspTest, BoxJawsCloseOneMarginIntoEachFace) {
-  for (const char* jaw : {"a_standard", "c_flat"}) {
-    for (double margin : {0.0005, 0.001}) {
-      const PlateGrasp g = Grasp(jaw, margin);
-      EXPECT_NEAR(g.gap, kPlate - 2 * margin, 1e-4) << jaw << ", margin " << margin;
       EXPECT_EQ(g.outcome, Outcome::kSuccess) << jaw << ": " << g.why;
     }
   }
