@@ -110,7 +110,7 @@ TEST(StudyReportTest, MetricsAreMeansAndSdsOverTheSeedsInTheStore) {
             "task,gripper,seed,S,C,W,W20,draws,filtered_samples,filtered_targets,episodes,"
             "success,interference,covered,failure,unstable,missed,dropped,slipped,low_wrench,"
             "fixed_collision,blocked,unreachable");
-  EXPECT_THAT(runs, HasSubstr("\nt,b,1,0,0,,,8,2,4,4,0,0,4,0,4,0,0,0,0,0,0\n"));
+  EXPECT_THAT(runs, HasSubstr("\nt,b,1,0,0,,,8,2,4,4,0,0,0,4,0,4,0,0,0,0,0,0\n"));
   ASSERT_EQ(report.tasks.size(), 1u);
   ASSERT_EQ(report.tasks[0].grippers.size(), 2u);
   EXPECT_EQ(report.tasks[0].grippers[0].repeats.size(), 2u);

@@ -1,5 +1,5 @@
-# The reference study (reference.yaml) with N = 200 samples per evaluation: the same
-# 7 grippers x 3 scenes x 10 seeds in about 8 minutes on 2 cores.
+# The reference study (reference.yaml) with N = 200 targets per evaluation: the same
+# 7 grippers x 3 scenes x 10 seeds, for a quick look.
 #   gripper-eval study data/studies/reference_quick.yaml --out out/reference_quick
 name: reference_quick
 grippers: [../grippers/*.yaml]

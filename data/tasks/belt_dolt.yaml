@@ -16,6 +16,7 @@ neighbours:
   - {object: ../objects/dolt_tthing.yaml, pose: {xyz_mm: [100, 0, 56.396], rpy_deg: [0, 90, 0]}}
 approach: {direction: [0, 1, 0], cone_deg: 45}
 thresholds: {w_min: 0.0, i_max: 0.1}
-sampling: {n: 10000, normal_tolerance_deg: 15, clearance_mm: 10}
-filter: {distance_mm: 5, angle_deg: 15}
+sampling: {n: 10000, count: targets, normal_tolerance_deg: 15, clearance_mm: 10}
+filter: {distance_mm: 5, angle_deg: 15}            # the prefilter of the episodes
+coverage_filter: {distance_mm: 10, angle_deg: 15}  # C's, as in the original
 seed: 1
