@@ -1,5 +1,7 @@
 #include "ge/grasp/se3_filter.h"
 
+#include <cstdio>
+
 #include "ge/core/random.h"
 #include "gtest/gtest.h"
 
@@ -112,7 +114,11 @@ TEST(Se3FilterTest, TheBallDoesNotDependOnThePartFrameAndTheBoxDoes) {
   };
   const FilterParams ball{0.01, 0.5, "ball"}, box{0.01, 0.5, "box"};
   EXPECT_EQ(ids(FilterSe3(grasps, ball)), ids(FilterSe3(turned, ball)));
-  EXPECT_NE(ids(FilterSe3(grasps, box)), ids(FilterSe3(turned, box)));
+  const std::vector<std::int64_t> box_ids = ids(FilterSe3(grasps, box));
+  const std::vector<std::int64_t> turned_box_ids = ids(FilterSe3(turned, box));
+  EXPECT_NE(box_ids, turned_box_ids);
+  std::printf("kept of 3000: ball %zu in both frames; box %zu, turned %zu\n",
+              FilterSe3(grasps, ball).size(), box_ids.size(), turned_box_ids.size());
 }
 
 TEST(Se3FilterTest, ZeroDistanceKeepsEverything) {
