@@ -285,6 +285,106 @@ TEST(EpsilonTest, ConcurrentCallsAgree) {
   for (double result : results) EXPECT_EQ(result, reference);
 }
 
+// Closed forms. Notation: a wrench is w = [f; (p - c) x f / r]; the grasp wrench space is the
+// hull H of the edge wrenches; epsilon = min over unit u of h(u), h(u) = max over w of u.w
+// (the support function of H: its minimum over the sphere is the distance to the nearest
+// facet). Two point contacts, one per jaw, always give 0 (torque about their line; see
+// TwoFrictionalPointContactsAreFlat), so the closed forms below are for cube grasps.
+
+// A cube of half side a, centre c, pressed frictionlessly at two points on each face: on
+// the x faces at (+-a, 0, +-d), on the y faces at (+-d, +-a, 0), on the z faces at
+// (0, +-d, +-a), each pushing inwards (relative to c).
+std::vector<Contact> FrictionlessCubePairs(const Eigen::Vector3d& c, double a, double d) {
+  std::vector<Contact> contacts;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int lever = (axis + 2) % 3;  // the x lines are offset along z, y along x, z along y
+    for (double side : {1.0, -1.0}) {
+      for (double s : {1.0, -1.0}) {
+        Contact contact;
+        contact.p = c;
+        contact.p[axis] += side * a;
+        contact.p[lever] += s * d;
+        contact.n = Eigen::Vector3d::Zero();
+        contact.n[axis] = -side;
+        contact.mu = 0;
+        contacts.push_back(contact);
+      }
+    }
+  }
+  return contacts;
+}
+
+// With delta = d / r, the x-face wrenches are [+-e_x; +-delta e_y] (all four sign pairs):
+// p x n = (+-a, 0, +-d) x (-+e_x) has only a y part, of size d. So they are the corners of
+// the rectangle [-1, 1] x [-delta, delta] in the plane (f_x, tau_y), whose inradius is
+// min(1, delta). Likewise the y faces in (f_y, tau_z) and the z faces in (f_z, tau_x). H
+// is the free sum of three such rectangles in orthogonal planes, so h(u) = max_k h_k(u_k)
+// over the parts u_k of u in each plane, h_k(u_k) >= min(1, delta) |u_k|, and
+// sum |u_k|^2 = 1 gives max_k |u_k| >= 1 / sqrt(3), with equality when every u_k has that
+// length along its rectangle's nearest edge normal: epsilon = min(1, d / r) / sqrt(3).
+TEST(EpsilonClosedFormTest, FrictionlessCubeWithTwoContactsPerFace) {
+  constexpr double kA = 0.04;  // m, half side
+  const Eigen::Vector3d centre(0.2, -0.1, 0.3);
+  const std::vector<Contact> contacts = FrictionlessCubePairs(centre, kA, 0.5 * kA);
+  // The cube's own torque radius (centre to corner): delta = 1 / (2 sqrt(3)) and
+  // epsilon = 1 / 6, torque-limited.
+  const double r = std::sqrt(3.0) * kA;
+  const WrenchQuality q = EvaluateWrenchQuality(contacts, centre, r, {});
+  EXPECT_EQ(q.status, WrenchStatus::kForceClosure);
+  EXPECT_EQ(q.num_wrenches, 12);  // one ray per frictionless contact, whatever cone_edges
+  EXPECT_NEAR(q.epsilon, 1.0 / 6, 1e-6);
+  // A torque radius shorter than the levers (r = d / 2, so delta = 2): force-limited, the
+  // rectangles are 2 x 4 and epsilon = 1 / sqrt(3).
+  EXPECT_NEAR(FerrariCannyEpsilon(contacts, centre, 0.25 * kA, {}), 1 / std::sqrt(3.0), 1e-6);
+}
+
+// A cube of half side a, centre c, pressed at its six face centres with friction mu.
+std::vector<Contact> CubeFaceCentres(const Eigen::Vector3d& c, double a, double mu) {
+  std::vector<Contact> contacts;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double side : {1.0, -1.0}) {
+      const Eigen::Vector3d n = -side * Eigen::Vector3d::Unit(axis);
+      contacts.push_back({c - a * n, n, mu});
+    }
+  }
+  return contacts;
+}
+
+// Four cone edges: t1 = n.unitOrthogonal() and t2 = n x t1 are cube axes here, so a contact
+// with inward normal s e_i (at c - s a e_i) has the edges f = s e_i + q mu e_j (q = +-1,
+// j != i), and with alpha = a mu / r its wrenches are
+//   w = [s e_i + q mu e_j; -s q eps_ijk alpha e_k]   (k the third axis).
+// Upper bound: every torque is +-alpha along one axis and every u = [0; t] sees only it,
+// so u = [0; (1, 1, 1) / sqrt(3)] gives h(u) = alpha / sqrt(3).
+// Lower bound, for u = [f; t]: of the wrenches with torque along e_k, choosing s q to make
+// the torque term alpha |t_k| and s for the sign of the rest gives, for the pairs (i, j)
+// and (j, i), alpha |t_k| + |f_i -+ mu f_j| and alpha |t_k| + |f_j +- mu f_i|. That pair of
+// numbers is (f_i, f_j) turned and scaled by sqrt(1 + mu^2), so with g_k = |(f_i, f_j)|,
+// m = sqrt((1 + mu^2) / 2) and rho = alpha / sqrt(3): h(u) >= max_k (alpha |t_k| + m g_k).
+// Were that below rho for every k, then g_k < rho / m and t_k^2 < (rho - m g_k)^2 / alpha^2;
+// summing with |f|^2 = sum g_k^2 / 2 gives
+//   1 < 1 + rho sum g_k (1 / (2 m) - m / alpha^2),
+// false whenever alpha^2 <= 2 m^2 = 1 + mu^2. So epsilon = alpha / sqrt(3) there; with the
+// cube's own torque radius r = sqrt(3) a that holds for every mu, and epsilon = mu / 3.
+TEST(EpsilonClosedFormTest, CubePressedAtItsFaceCentresIsMuOverThree) {
+  constexpr double kA = 0.03;  // m, half side
+  const Eigen::Vector3d centre(0.1, -0.2, 0.05);
+  const double r = std::sqrt(3.0) * kA;
+  for (const double mu : {0.2, 0.5, 1.0}) {
+    SCOPED_TRACE("mu " + std::to_string(mu));
+    const WrenchQuality q = EvaluateWrenchQuality(CubeFaceCentres(centre, kA, mu), centre, r, {4});
+    EXPECT_EQ(q.status, WrenchStatus::kForceClosure);
+    EXPECT_EQ(q.num_wrenches, 24);
+    EXPECT_NEAR(q.epsilon, mu / 3, 1e-6);
+  }
+  // A torque radius of a: alpha = mu, and alpha^2 <= 1 + mu^2 still holds...
+  EXPECT_NEAR(FerrariCannyEpsilon(CubeFaceCentres(centre, kA, 0.5), centre, kA, {4}),
+              0.5 / std::sqrt(3.0), 1e-6);
+  // ... while without friction the face centres give no torque at all: a flat hull.
+  EXPECT_EQ(EvaluateWrenchQuality(CubeFaceCentres(centre, kA, 0), centre, r, {4}).status,
+            WrenchStatus::kDegenerate);
+}
+
 TEST(EpsilonDeathTest, NonUnitNormalIsAnInvariant) {
   std::vector<Contact> contacts = JawGrasp({{0, 0}}, 0.5);
   contacts[0].n *= 2;
