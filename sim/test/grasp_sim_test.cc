@@ -8,21 +8,14 @@
 #include "ge/core/random.h"
 #include "ge/metrics/wrench_quality.h"
 #include "gtest/gtest.h"
+#include "table_scene.h"
 
 namespace ge::sim {
 namespace {
 
-// A 40 x 40 x 60 mm box (1 kg) standing on a table (z = 0), approached from the top.
-TaskSpec TableTask(double part_friction) {
-  TaskSpec task;
-  TriangleMesh box = MakeBoxMesh({0.04, 0.04, 0.06});
-  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
-  up.translation() = Eigen::Vector3d(0, 0, 0.03);
-  box.Transform(up);  // base on z = 0 of the part frame
-  task.object = MakeObjectModel("box", box, 1.0, part_friction);
-  task.environment.planes.push_back({Eigen::Vector3d::UnitZ(), 0.0});
-  return task;
-}
+using scenes::Flat;
+using scenes::TableTask;
+using scenes::TopGrasp;
 
 // The same task on a scanned table: a 0.3 x 0.3 m slab of 5 mm voxels, 10 mm thick, its top
 // at z = 0, each column's top and bottom moved by up to a voxel; under the part the top is
@@ -46,35 +39,11 @@ TaskSpec MapTableTask() {
   return task;
 }
 
-GripperDesign Flat(double friction, double force) {
-  GripperDesign g;
-  g.name = "flat";
-  g.jaw.length = 0.1;
-  g.jaw.width = 0.025;
-  g.jaw.depth = 0.005;
-  g.friction = friction;
-  g.max_force = force;
-  return g;
-}
-
-// Across the x faces, 40 mm wide, TCP 40 mm up the box, approach straight down.
-GraspRecord TopGrasp() {
-  GraspRecord grasp;
-  grasp.id = 7;
-  grasp.p_O1 = {0.02, 0, 0.04};
-  grasp.p_O2 = {-0.02, 0, 0.04};
-  grasp.n_O1 = {1, 0, 0};
-  grasp.n_O2 = {-1, 0, 0};
-  grasp.width = 0.04;
-  grasp.X_OG.linear() << 0, 1, 0, 1, 0, 0, 0, 0, -1;  // x = y cross z, y = +x, z = down
-  grasp.X_OG.translation() = Eigen::Vector3d(0, 0, 0.04);
-  return grasp;
-}
-
-EpisodeOutcome Simulate(const TaskSpec& task, const GripperDesign& g) {
+EpisodeOutcome Simulate(const TaskSpec& task, const GripperDesign& g,
+                        const GraspRecord& grasp = TopGrasp()) {
   const SimModel model(task, g, "");
   SimWorkspace ws(model);
-  return ws.Run(TopGrasp());
+  return ws.Run(grasp);
 }
 
 TEST(GraspSimTest, FlatJawsLiftABoxFromTheTable) {
@@ -163,9 +132,103 @@ TEST(GraspSimTest, FrictionlessJawsDropThePart) {
       << ToString(out.record.reason);
 }
 
-TEST(GraspSimTest, HalfANewtonCannotHoldOneKilogram) {
-  const EpisodeOutcome out = Simulate(TableTask(0.5), Flat(0.5, 0.5));
+// Coulomb: two jaws squeezing with F each hold at most 2 mu F, so the 1 kg box with
+// mu = 0.4 hangs only above F = m g / (2 mu) = 12.3 N. The lift also reaches lift_speed v
+// at once: a rigid part with the surplus 2 mu F - m g to speed up with lags
+// m v^2 / (2 (2 mu F - m g)) behind the jaws before it keeps up with them.
+constexpr double kBoxMass = 1.0;   // kg, TableTask's box
+constexpr double kGravity = 9.81;  // m/s^2
+constexpr double kBoxMu = 0.4;
+
+double LiftStartSlip(double force) {
+  const double v = SimParams{}.lift_speed;
+  return kBoxMass * v * v / (2 * (2 * kBoxMu * force - kBoxMass * kGravity));
+}
+
+TEST(GraspSimTest, BelowTheFrictionLimitTheBoxIsDroppedOrSlipped) {
+  const double limit = kBoxMass * kGravity / (2 * kBoxMu);
+  // 14 N is above the limit, but the lift's start takes 14 mm of slip, over slip_limit.
+  for (const double force : {7.0, 10.0, 12.0, 14.0}) {
+    SCOPED_TRACE("force " + std::to_string(force) + " N");
+    ASSERT_TRUE(force < limit || LiftStartSlip(force) > SimParams{}.slip_limit);
+    const EpisodeOutcome out = Simulate(TableTask(kBoxMu), Flat(kBoxMu, force));
+    EXPECT_EQ(out.record.outcome, Outcome::kFailure);
+    EXPECT_TRUE(out.record.reason == FailureReason::kDropped ||
+                out.record.reason == FailureReason::kSlipped)
+        << ToString(out.record.reason) << " " << out.note;
+  }
+}
+
+// Twice the limit and more, the box holds, and slips no more than the lift's start makes a
+// rigid part slip, plus as much again for the give of the contacts.
+TEST(GraspSimTest, WellAboveTheFrictionLimitTheBoxHolds) {
+  for (const double force : {25.0, 30.0, 40.0}) {
+    SCOPED_TRACE("force " + std::to_string(force) + " N");
+    const EpisodeOutcome out = Simulate(TableTask(kBoxMu), Flat(kBoxMu, force));
+    EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << ToString(out.record.reason) << out.note;
+    EXPECT_LE(out.record.slip, 2 * LiftStartSlip(force));
+  }
+}
+
+// 100 mm beside the box the jaws close on nothing: missed, and the box still stands.
+TEST(GraspSimTest, JawsClosingBesideThePartMissIt) {
+  GraspRecord aside = TopGrasp();
+  aside.X_OG.translation().y() = 0.1;
+  const EpisodeOutcome out = Simulate(TableTask(0.5), Flat(0.5, 50), aside);
   EXPECT_EQ(out.record.outcome, Outcome::kFailure);
+  EXPECT_EQ(out.record.reason, FailureReason::kMissed) << out.note;
+  EXPECT_TRUE(out.figures.missed);
+  EXPECT_FALSE(out.figures.held);
+  EXPECT_EQ(out.note, "");                                // a verdict, not a stop by the watchdog
+  EXPECT_NEAR(out.X_WO_end.translation().z(), 0, 0.002);  // within Bullet's margin
+}
+
+// Opened for a 20 mm part (plus the 10 mm clearance), the jaws come down on the 40 mm
+// box's top; standing on the table, the box cannot give way: the approach jams.
+TEST(GraspSimTest, JawsOpenedTooNarrowAreBlockedByThePartsTop) {
+  GraspRecord narrow = TopGrasp();
+  narrow.width = 0.02;
+  const EpisodeOutcome out = Simulate(TableTask(0.5), Flat(0.5, 50), narrow);
+  EXPECT_EQ(out.record.outcome, Outcome::kFailure);
+  EXPECT_EQ(out.record.reason, FailureReason::kBlocked) << out.note;
+  EXPECT_TRUE(out.figures.blocked);
+  EXPECT_FALSE(out.figures.unstable || out.figures.hit_fixed);
+  EXPECT_NE(out.note.find("during the approach"), std::string::npos) << out.note;
+}
+
+// A part whose inertia is not a number has a non-finite state from the first step: the
+// physics has blown up, and the episode stops there.
+TEST(GraspSimTest, ANonFiniteStateIsUnstable) {
+  TaskSpec task = TableTask(0.5);
+  task.object.mass_properties.inertia(0, 0) = std::nan("");
+  const EpisodeOutcome out = Simulate(task, Flat(0.5, 50));
+  EXPECT_EQ(out.record.outcome, Outcome::kUnstable);
+  EXPECT_EQ(out.record.reason, FailureReason::kUnstable);
+  EXPECT_EQ(out.steps, 1);
+  EXPECT_NE(out.note.find("the part has a non-finite state"), std::string::npos) << out.note;
+}
+
+// A body faster than max_body_speed is a crash during the approach (blocked) and a blow-up
+// after it (unstable). With max_body_speed 0.25 m/s: an approach at 0.5 m/s moves the jaws
+// too fast at once; approaching and closing at 0.05 m/s are slow enough, and then the lift at
+// 0.5 m/s carries the jaws and the part too fast.
+TEST(GraspSimTest, TooFastIsACrashInTheApproachAndABlowUpAfterIt) {
+  TaskSpec task = TableTask(0.5);
+  SimParams& p = task.simulation;
+  p.max_body_speed = 0.25;
+  p.approach_distance = 0.05;
+  p.lift_speed = 0.5;
+  GripperDesign g = Flat(0.5, 50);
+  g.max_speed = 0.05;
+  p.approach_speed = 0.5;
+  const EpisodeOutcome crash = Simulate(task, g);
+  EXPECT_EQ(crash.record.reason, FailureReason::kBlocked) << crash.note;
+  EXPECT_NE(crash.note.find(" m/s during the approach"), std::string::npos) << crash.note;
+  p.approach_speed = 0.05;
+  const EpisodeOutcome blow_up = Simulate(task, g);
+  EXPECT_EQ(blow_up.record.outcome, Outcome::kUnstable) << blow_up.note;
+  EXPECT_EQ(blow_up.record.reason, FailureReason::kUnstable);
+  EXPECT_NE(blow_up.note.find(" m/s during the lift"), std::string::npos) << blow_up.note;
 }
 
 }  // namespace
@@ -174,32 +237,68 @@ TEST(GraspSimTest, HalfANewtonCannotHoldOneKilogram) {
 namespace ge::sim {
 namespace {
 
-// The flat jaw's face meets each x face of the box over y in [-12.5, 12.5] mm and z in
-// [20, 60] mm: the analytic grasp is that patch's four corners on both sides. The
-// simulated contacts are a subset of that patch, so their epsilon may not exceed it, and
-// must come within 10 % of it.
+// The flat jaw's face meets each x face of the box over y in [-12.5, 12.5] mm and z from
+// its fingertips at z_tip up to the box's top (60 mm): the analytic grasp is that patch's
+// four corners on both sides.
+std::vector<Contact> AnalyticPatch(double z_tip, double mu) {
+  std::vector<Contact> analytic;
+  for (double side : {1.0, -1.0}) {
+    for (double y : {-0.0125, 0.0125}) {
+      for (double z : {z_tip, 0.06}) analytic.push_back({{0.02 * side, y, z}, {-side, 0, 0}, mu});
+    }
+  }
+  return analytic;
+}
+
+const metrics::WrenchParams kWrench{6};
+
+double Epsilon(const TaskSpec& task, const std::vector<Contact>& contacts) {
+  return metrics::FerrariCannyEpsilon(contacts, task.object.mass_properties.com,
+                                      task.object.torque_radius, kWrench);
+}
+
+// The simulated contacts are a subset of the patch, so their epsilon may not exceed it,
+// and must come within 10 % of it.
 TEST(GraspSimTest, EpsilonFromSimulatedContactsMatchesTheAnalyticPatch) {
   const TaskSpec task = TableTask(0.5);
   const EpisodeOutcome out = Simulate(task, Flat(0.5, 50));
   ASSERT_EQ(out.record.outcome, Outcome::kSuccess);
-  std::vector<Contact> analytic;
-  for (double side : {1.0, -1.0}) {
-    for (double y : {-0.0125, 0.0125}) {
-      for (double z : {0.02, 0.06}) {
-        analytic.push_back({{0.02 * side, y, z}, {-side, 0, 0}, 0.5});
-      }
-    }
-  }
-  const metrics::WrenchParams params{6};
-  const Eigen::Vector3d& com = task.object.mass_properties.com;
-  const double r = task.object.torque_radius;
-  const double expected = metrics::FerrariCannyEpsilon(analytic, com, r, params);
-  const double simulated = metrics::FerrariCannyEpsilon(out.contacts, com, r, params);
+  const double expected = Epsilon(task, AnalyticPatch(0.02, 0.5));
+  const double simulated = Epsilon(task, out.contacts);
   ASSERT_GT(expected, 0);
   EXPECT_LE(simulated, 1.02 * expected);
   EXPECT_GE(simulated, 0.9 * expected);
   std::printf("epsilon: simulated %.4f, analytic %.4f (%+.1f %%)\n", simulated, expected,
               100 * (simulated / expected - 1));
+}
+
+// The evaluation's verdict once epsilon is known (pipeline: success and interference only).
+EpisodeVerdict VerdictWithEpsilon(const TaskSpec& task, const EpisodeOutcome& out) {
+  EpisodeFigures figures = out.figures;
+  figures.epsilon = Epsilon(task, out.contacts);
+  return Verdict(figures, task.thresholds, task.simulation.slip_limit);
+}
+
+// Gripped 10 mm below the top instead of 40 mm, the patch is a quarter as tall and resists
+// torques about the jaws' axis less: with w_min between the two patches' epsilons, the
+// deep grasp succeeds and the shallow one, held just as well, fails by low_wrench.
+TEST(GraspSimTest, AShallowGraspBelowWMinIsALowWrenchFailure) {
+  TaskSpec task = TableTask(0.5);
+  const double deep = Epsilon(task, AnalyticPatch(0.02, 0.5));
+  const double shallow = Epsilon(task, AnalyticPatch(0.05, 0.5));
+  ASSERT_LT(1.5 * shallow, deep);
+  task.thresholds.w_min = std::sqrt(deep * shallow);
+  GraspRecord high = TopGrasp();
+  high.X_OG.translation().z() = 0.07;  // fingertips at 50 mm
+  const EpisodeOutcome deep_out = Simulate(task, Flat(0.5, 50));
+  const EpisodeOutcome shallow_out = Simulate(task, Flat(0.5, 50), high);
+  // The episode itself knows no epsilon: both succeed until it is known.
+  ASSERT_EQ(deep_out.record.outcome, Outcome::kSuccess);
+  ASSERT_EQ(shallow_out.record.outcome, Outcome::kSuccess);
+  EXPECT_EQ(VerdictWithEpsilon(task, deep_out).outcome, Outcome::kSuccess);
+  const EpisodeVerdict low = VerdictWithEpsilon(task, shallow_out);
+  EXPECT_EQ(low.outcome, Outcome::kFailure);
+  EXPECT_EQ(low.reason, FailureReason::kLowWrench);
 }
 
 TEST(GraspSimTest, SameGraspSameOutcomeWhateverRanBefore) {
