@@ -6,7 +6,7 @@ target_include_directories(ge_sim PUBLIC include PRIVATE src)
 target_link_libraries(ge_sim PUBLIC ge::core PRIVATE ge_bullet Threads::Threads)
 
 ge_add_test(ge_sim_test test/grasp_sim_test.cc test/convex_decomposition_test.cc
-  test/voxel_boxes_test.cc test/verdict_test.cc test/thin_plate_grasp_test.cc)
+  test/voxel_boxes_test.cc test/verdict_test.cc test/thin_plate_grasp_test.cc test/episode_phases_test.cc)
 if(GE_BUILD_TESTS)
   target_include_directories(ge_sim_test PRIVATE src)
   target_link_libraries(ge_sim_test PRIVATE ge::sim ge::metrics ge_bullet)

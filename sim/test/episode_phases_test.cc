@@ -1,0 +1,121 @@
+#include "episode_phases.h"
+
+#include <cmath>
+#include <limits>
+
+#include "bullet_shapes.h"
+#include "ge/core/geometry.h"
+#include "ge/metrics/wrench_quality.h"
+#include "gtest/gtest.h"
+#include "table_scene.h"
+
+namespace ge::sim::internal {
+namespace {
+
+using scenes::Flat;
+using scenes::TableTask;
+using scenes::TopGrasp;
+
+// A 20 mm cube of `mass` (kg) with its centre at p_W.
+Neighbour Cube(const Eigen::Vector3d& p_W, double mass) {
+  Neighbour n;
+  n.object = MakeObjectModel("cube", MakeBoxMesh({0.02, 0.02, 0.02}), mass, 0.5);
+  n.X_WN.translation() = p_W;
+  return n;
+}
+
+// Moves neighbour i by p (m, world frame) and turns it by R about its centre of mass.
+void Displace(EpisodeWorld* w, size_t i, const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
+  Eigen::Isometry3d X = w->X_WN0[i];
+  X.linear() = R * X.linear();
+  X.translation() += p;
+  w->neighbours[i]->setWorldTransform(ToBt(X));
+}
+
+// Interference is translation_weight per metre plus rotation_weight per radian, summed over
+// the neighbours: one pushed 50 mm (30, 40, 0) and turned 0.3 rad about (1, 2, 2) / 3, one
+// lifted 20 mm and turned a quarter turn about z, one left alone.
+TEST(MeasureTest, InterferenceSumsEachNeighboursWeightedMotion) {
+  TaskSpec task = TableTask(0.5);
+  for (const double x : {0.1, -0.1, 0.0}) task.neighbours.push_back(Cube({x, 0.1, 0.01}, 0.1));
+  task.thresholds.translation_weight = 2;  // per m
+  task.thresholds.rotation_weight = 0.5;   // per rad
+  const SimModel model(task, Flat(0.5, 50), "");
+  const WorkspaceShapes shapes(model.data());
+  {
+    Episode still(model.data(), shapes, TopGrasp(), {});
+    Measure(&still);
+    // Before any step only the float rounding of the start poses shows.
+    EXPECT_NEAR(still.figures.interference, 0, 1e-6);
+  }
+  Episode e(model.data(), shapes, TopGrasp(), {});
+  Displace(&e.world, 0, {0.03, 0.04, 0},
+           Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 2) / 3).toRotationMatrix());
+  Displace(&e.world, 1, {0, 0, 0.02},
+           Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  Measure(&e);
+  // Bullet keeps poses in floats: 1e-6 is some ten of their roundings at these sizes.
+  EXPECT_NEAR(e.figures.interference, 2 * (0.05 + 0.02) + 0.5 * (0.3 + M_PI / 2), 1e-6);
+}
+
+// A 50 g lid lying on the box is carried up with it by lift_height: interference without any
+// contact between the gripper and a neighbour. Counted by translation only (how far the lid
+// turns as it settles after the lift's jolt, some 0.05 rad, is no figure to predict), it is
+// that height, within the part's slip and the lid's settling: a few mm.
+TaskSpec LidTask() {
+  TaskSpec task = TableTask(0.5);
+  Neighbour lid;
+  lid.object = MakeObjectModel("lid", MakeBoxMesh({0.02, 0.02, 0.01}), 0.05, 0.5);
+  lid.X_WN.translation() = Eigen::Vector3d(0, 0, 0.065);  // on the box's top at 60 mm
+  task.neighbours.push_back(lid);
+  task.thresholds.rotation_weight = 0;
+  return task;
+}
+
+EpisodeOutcome RunLid(const TaskSpec& task, Eigen::Isometry3d* X_WN_end) {
+  const SimModel model(task, Flat(0.5, 50), "");
+  const WorkspaceShapes shapes(model.data());
+  Episode e(model.data(), shapes, TopGrasp(), {});
+  if (Approach(&e) && Close(&e) && Squeeze(&e) && Lift(&e) && Hold(&e)) Measure(&e);
+  *X_WN_end = FromBt(e.world.neighbours[0]->getWorldTransform()) *
+              model.data().neighbours[0].X_OP.inverse();
+  return Finish(&e);
+}
+
+TEST(MeasureTest, ALidCarriedUpWithThePartIsInterference) {
+  TaskSpec task = LidTask();
+  const double lift = task.simulation.lift_height;
+  task.thresholds.i_max = lift / 2;
+  Eigen::Isometry3d X_WN_end;
+  const EpisodeOutcome out = RunLid(task, &X_WN_end);
+  EXPECT_NEAR(X_WN_end.translation().z(), 0.065 + lift, 0.005);
+  EXPECT_NEAR(out.record.interference, lift, 0.005);
+  EXPECT_EQ(out.record.interference, out.figures.interference);
+  EXPECT_EQ(out.record.outcome, Outcome::kInterference) << out.note;
+  EXPECT_EQ(out.record.reason, FailureReason::kNone);
+  // A grasp too weak fails whatever it did to the neighbours.
+  EpisodeFigures figures = out.figures;
+  figures.epsilon = metrics::FerrariCannyEpsilon(out.contacts, task.object.mass_properties.com,
+                                                 task.object.torque_radius, {6});
+  Thresholds strict = task.thresholds;
+  strict.w_min = 2 * *figures.epsilon;
+  const EpisodeVerdict weak = Verdict(figures, strict, task.simulation.slip_limit);
+  EXPECT_EQ(weak.outcome, Outcome::kFailure);
+  EXPECT_EQ(weak.reason, FailureReason::kLowWrench);
+}
+
+// i_max is the most interference a success may have: the same episode (the simulation is
+// deterministic) succeeds with i_max at its interference and interferes just below it.
+TEST(MeasureTest, IMaxSplitsInterferenceFromSuccessAtTheLimit) {
+  TaskSpec task = LidTask();
+  Eigen::Isometry3d X_WN_end;
+  const double interference = RunLid(task, &X_WN_end).record.interference;
+  ASSERT_GT(interference, 0);
+  task.thresholds.i_max = interference;
+  EXPECT_EQ(RunLid(task, &X_WN_end).record.outcome, Outcome::kSuccess);
+  task.thresholds.i_max = std::nextafter(interference, 0.0);
+  EXPECT_EQ(RunLid(task, &X_WN_end).record.outcome, Outcome::kInterference);
+}
+
+}  // namespace
+}  // namespace ge::sim::internal
