@@ -1,5 +1,7 @@
 #include "ge/sim/verdict.h"
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -139,6 +141,64 @@ TEST(VerdictTest, EpsilonDoesNotRescueAFailure) {
   f.slip = kSlipLimit;
   f.epsilon = 1.0;
   ExpectVerdict(f, Outcome::kFailure, FailureReason::kSlipped);
+}
+
+// Every combination of the figures: seven flags, slip below or at the limit, interference
+// none, at i_max or above, epsilon unknown, below w_min or at it (2304 cases). The header's
+// rules as a table, first match wins; and whatever the case, the outcome and reason agree
+// (unstable goes with unstable, interference and success with no reason).
+TEST(VerdictTest, EveryCombinationFollowsTheDocumentedOrder) {
+  using Figures = const EpisodeFigures&;
+  struct Rule {
+    bool (*applies)(Figures);
+    EpisodeVerdict verdict;
+  };
+  const Thresholds t = Limits();
+  static const Rule kRules[] = {
+      {[](Figures f) { return f.unreachable; }, {Outcome::kFailure, FailureReason::kUnreachable}},
+      {[](Figures f) { return f.unstable; }, {Outcome::kUnstable, FailureReason::kUnstable}},
+      {[](Figures f) { return f.hit_fixed; }, {Outcome::kFailure, FailureReason::kFixedCollision}},
+      {[](Figures f) { return f.blocked; }, {Outcome::kFailure, FailureReason::kBlocked}},
+      {[](Figures f) { return f.out_of_time; }, {Outcome::kFailure, FailureReason::kSlipped}},
+      {[](Figures f) { return f.missed; }, {Outcome::kFailure, FailureReason::kMissed}},
+      {[](Figures f) { return !f.held; }, {Outcome::kFailure, FailureReason::kDropped}},
+      {[](Figures f) { return f.slip >= kSlipLimit; },
+       {Outcome::kFailure, FailureReason::kSlipped}},
+      {[](Figures f) { return f.epsilon && *f.epsilon < Limits().w_min; },
+       {Outcome::kFailure, FailureReason::kLowWrench}},
+      {[](Figures f) { return f.interference > Limits().i_max; },
+       {Outcome::kInterference, FailureReason::kNone}},
+      {[](Figures) { return true; }, {Outcome::kSuccess, FailureReason::kNone}},
+  };
+  const std::optional<double> epsilons[] = {std::nullopt, 0.5 * t.w_min, t.w_min};
+  int cases = 0;
+  for (int flags = 0; flags < (1 << 7); ++flags) {
+    for (const double slip : {0.5 * kSlipLimit, kSlipLimit}) {
+      for (const double interference : {0.0, t.i_max, 2 * t.i_max}) {
+        for (const std::optional<double>& epsilon : epsilons) {
+          EpisodeFigures f;
+          bool* const bits[] = {&f.unreachable, &f.unstable, &f.hit_fixed, &f.blocked,
+                                &f.out_of_time, &f.missed,   &f.held};
+          for (int b = 0; b < 7; ++b) *bits[b] = (flags >> b) & 1;
+          f.slip = slip;
+          f.interference = interference;
+          f.epsilon = epsilon;
+          const Rule* rule = kRules;
+          while (!rule->applies(f)) ++rule;
+          SCOPED_TRACE("flags " + std::to_string(flags) + ", slip " + std::to_string(slip) +
+                       ", interference " + std::to_string(interference) + ", epsilon " +
+                       (epsilon ? std::to_string(*epsilon) : "unknown"));
+          ExpectVerdict(f, rule->verdict.outcome, rule->verdict.reason);
+          const EpisodeVerdict v = Verdict(f, t, kSlipLimit);
+          EXPECT_EQ(v.outcome == Outcome::kUnstable, v.reason == FailureReason::kUnstable);
+          EXPECT_EQ(v.outcome == Outcome::kFailure,
+                    v.reason != FailureReason::kNone && v.reason != FailureReason::kUnstable);
+          ++cases;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 2304);
 }
 
 }  // namespace
