@@ -82,6 +82,33 @@ TEST(SamplerTest, SameSeedSameGraspsForAnyThreadCount) {
   EXPECT_NE(one.grasps[0].X_OG.matrix(), other.grasps[0].X_OG.matrix());
 }
 
+TEST(SamplerTest, WidthsOfABoxFollowTheAreasOfItsFacePairs) {
+  // On the 40 x 60 x 80 mm box every draw is a sample: the ray from a face along its inward
+  // normal leaves through the opposite face, anti-parallel, at most 80 mm away (the opening
+  // is 100 mm), and the cone takes any approach. The width is the box's size along the face's
+  // normal, so with points uniform by area each width's share is its face pair's share of
+  // the surface: 40 mm on the 60 x 80 faces, 60 mm on 40 x 80, 80 mm on 40 x 60, i.e.
+  // 4800 : 3200 : 2400 = 6/13 : 4/13 : 3/13 (0.462, 0.308, 0.231).
+  const std::int64_t n = 100'000;
+  const SampleSet set =
+      SampleGrasps(Box(), Eigen::Isometry3d::Identity(), AnyDirection(), Params(n), 0.1, 19, 2);
+  ASSERT_EQ(set.counts.accepted, n);
+  EXPECT_EQ(set.counts.draws, n);
+  const double widths[3] = {0.04, 0.06, 0.08};
+  const double expected_share[3] = {6.0 / 13, 4.0 / 13, 3.0 / 13};
+  std::int64_t count[3] = {0, 0, 0};
+  for (const GraspRecord& g : set.grasps) {
+    for (int k = 0; k < 3; ++k) count[k] += std::abs(g.width - widths[k]) < 1e-9;
+  }
+  EXPECT_EQ(count[0] + count[1] + count[2], n);
+  // Within 3 % of each share: more than 5 binomial standard deviations at this n (the
+  // smallest share's is sqrt(3/13 * 10/13 / n) = 0.0013, 0.6 % of it).
+  for (int k = 0; k < 3; ++k) {
+    const double share = static_cast<double>(count[k]) / static_cast<double>(n);
+    EXPECT_NEAR(share, expected_share[k], 0.03 * expected_share[k]) << widths[k];
+  }
+}
+
 TEST(SamplerTest, ImpossibleConeExhaustsTheBudget) {
   ApproachSpec cone;
   cone.cone_angle = 0;  // a single direction: no draw lands exactly on it

@@ -79,6 +79,50 @@ TEST_P(Se3FilterShapeTest, RandomGraspsEndPairwiseApartAndMatchBruteForce) {
   for (size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(kept[i].id, expected[i].id);
 }
 
+// A grasp uniform in one region of grasp space: the TCP in the 20 mm cube at `corner`, the
+// approach turned about z by up to a quarter turn (less than the half turn that swaps the
+// jaws, so no two orientations of the region are the same grasp).
+GraspRecord InRegion(std::int64_t id, const Eigen::Vector3d& corner, Rng* rng) {
+  const Eigen::Vector3d p(rng->Uniform(0, 0.02), rng->Uniform(0, 0.02), rng->Uniform(0, 0.02));
+  return At(id, corner + p, RotZ(rng->Uniform(0, M_PI / 2)));
+}
+
+TEST_P(Se3FilterShapeTest, KeptCountsFollowTheVolumeNotTheSamplingDensity) {
+  // Two regions of equal volume, 100 mm apart (far beyond the filter's reach); region A is
+  // drawn 10 times as often as B, interleaved as a biased sampler would produce them.
+  const Eigen::Vector3d a_corner(0, 0, 0), b_corner(0.1, 0, 0);
+  Rng rng(19, 0);
+  std::vector<GraspRecord> grasps;
+  std::int64_t drawn_in_a = 0;
+  for (std::int64_t id = 0; id < 330'000; ++id) {
+    const bool in_a = rng.Uniform() < 10.0 / 11.0;
+    drawn_in_a += in_a;
+    grasps.push_back(InRegion(id, in_a ? a_corner : b_corner, &rng));
+  }
+  const std::int64_t drawn_in_b = static_cast<std::int64_t>(grasps.size()) - drawn_in_a;
+  ASSERT_NEAR(static_cast<double>(drawn_in_a) / static_cast<double>(drawn_in_b), 10.0, 0.5);
+
+  const FilterParams params{0.005, 0.2618, GetParam()};
+  std::int64_t kept_in_a = 0, kept_in_b = 0;
+  for (const GraspRecord& g : FilterSe3(grasps, params)) {
+    (g.X_OG.translation().x() < 0.05 ? kept_in_a : kept_in_b) += 1;
+  }
+  // The filter stops keeping grasps in a region once no new one fits between the kept ones:
+  // the kept set is then a packing, whose size is set by the region's volume in grasp space
+  // (same cube, same turn range, same filter) and not by how often it was drawn, so the 10:1
+  // bias of the draws must shrink to about 1:1 (the bound: within 20 %). The greedy
+  // filter nears its packing slowly in these four dimensions (with B at 10 draws per kept
+  // grasp, A keeps a third more): B gets about a hundred.
+  ASSERT_GT(kept_in_b, 100);
+  EXPECT_LT(kept_in_b * 100, drawn_in_b);
+  std::printf("drawn %lld : %lld, kept %lld : %lld\n", static_cast<long long>(drawn_in_a),
+              static_cast<long long>(drawn_in_b), static_cast<long long>(kept_in_a),
+              static_cast<long long>(kept_in_b));
+  const double ratio = static_cast<double>(kept_in_a) / static_cast<double>(kept_in_b);
+  EXPECT_GT(ratio, 1 / 1.2);
+  EXPECT_LT(ratio, 1.2);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shapes, Se3FilterShapeTest, ::testing::Values("ball", "box"));
 
 TEST(Se3FilterTest, TheBoxComparesEachPositionAxisAndTheAxisAngleComponents) {
