@@ -100,6 +100,64 @@ TEST(ApproachPlannerTest, OverhangIsPlannedInsideTheCone) {
   EXPECT_TRUE(planner.PoseIsValid(g, r.path.front()));
 }
 
+// The poses the episode steps through along `path` (sim's ApproachPoses): per segment,
+// ceil(length / step) equal steps of Interpolate, where a segment's length is the larger of
+// its translation and its turn times `reach`, and its last pose is exactly the next vertex.
+std::vector<Eigen::Isometry3d> EpisodePoses(const std::vector<Eigen::Isometry3d>& path, double step,
+                                            double reach) {
+  std::vector<Eigen::Isometry3d> poses{path.front()};
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Eigen::Isometry3d &a = path[k - 1], &b = path[k];
+    const double length = std::max((b.translation() - a.translation()).norm(),
+                                   RotationAngle(a.linear().transpose() * b.linear()) * reach);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
+    for (int i = 1; i < n; ++i) poses.push_back(Interpolate(a, b, 1.0 * i / n));
+    poses.push_back(b);
+  }
+  return poses;
+}
+
+// The cone binds the whole approach, not only the planner's vertices: the episode moves the
+// gripper through the poses between them, at approach_speed * time_step per step, and
+// returns the widest angle of their approach axes from the cone's axis.
+double WidestEpisodeAngle(const TaskSpec& task, const GripperDesign& gripper, const PlanResult& r) {
+  const double step = task.simulation.approach_speed * task.simulation.time_step;
+  const std::vector<Eigen::Isometry3d> poses =
+      EpisodePoses(r.path, step, gripper.JawLength() + gripper.tcp_offset);
+  // A bent path is longer than the straight pre-approach distance: more steps than that.
+  EXPECT_GT(static_cast<double>(poses.size()), task.simulation.approach_distance / step);
+  double widest = 0;
+  for (const Eigen::Isometry3d& X : poses) {
+    widest = std::max(widest, AngleBetween(X.linear().col(2), task.approach.direction));
+  }
+  return widest;
+}
+
+TEST(ApproachPlannerTest, EveryPoseTheEpisodeStepsThroughIsInsideTheCone) {
+  // The overhang's plate made 500 mm long towards +x, and a grasp tilted 44.5 deg towards
+  // +x, half a degree inside the 45 deg cone: its straight approach crosses the plate, so
+  // every path is planned and ends at the cone's edge, where a pose between two checked
+  // ones is the likeliest to leave it.
+  TaskSpec task = Overhang();
+  Box& plate = task.environment.boxes.back();
+  plate.size.x() = 0.5;
+  plate.X_WB.translation().x() = 0.25 - 0.04;
+  const GripperDesign gripper = ReferenceGrippers()[0];
+  const ApproachPlanner planner(task, gripper, Generous());
+  GraspRecord g = TopGrasp(0.08, M_PI / 2);
+  const double tilt = task.approach.cone_angle - M_PI / 360;
+  g.X_OG.linear() = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()) * g.X_OG.linear();
+  ASSERT_FALSE(planner.PathIsValid(g, {NominalStart(task, g), GoalOf(task, g)}, 0.002));
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const PlanResult r = planner.Plan(g, seed);
+    ASSERT_EQ(r.status, PlanStatus::kPlanned) << r.message;
+    const double widest = WidestEpisodeAngle(task, gripper, r);
+    EXPECT_GE(widest, tilt - 1e-12);  // the goal's own tilt
+    EXPECT_LE(widest, task.approach.cone_angle + kConeTolerance);
+  }
+}
+
 TEST(ApproachPlannerTest, OverhangAsAScannedMapIsPlannedAroundToo) {
   // The same plate as voxels of a scanned map (5 mm, 28 x 40 x 2).
   TaskSpec task = OpenTable();
