@@ -1,10 +1,13 @@
 // End-to-end: `gripper-eval evaluate` on the built-in table scene and on a belt scene with
 // a real part, on small N.
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "background_tool.h"
 #include "gtest/gtest.h"
 #include "temp_files.h"
 #include "tool_runner.h"
@@ -13,6 +16,7 @@ namespace ge {
 namespace {
 
 using testing::ReadFile;
+namespace fs = std::filesystem;
 
 int RunCli(const std::string& args, std::string* output) {
   const testing::RunResult result = testing::RunTool(args);
@@ -102,6 +106,55 @@ TEST(EvaluateShelf, PlannedApproachesReachWhatStraightOnesCannot) {
   EXPECT_GT(planned["approach"]["planned"].get<int>(), 0);
   EXPECT_GT(planned["counts"]["success"].get<int>(), 2 * straight["counts"]["success"].get<int>());
   EXPECT_GT(planned["S"].get<double>(), straight["S"].get<double>());
+}
+
+// Killed without warning part-way through its episodes, then run again into the same
+// folder: the interrupted store is replaced, not resumed beside the new one, and the results
+// are those of an uninterrupted run. A finished folder is then refused and left alone.
+TEST(EvaluateKilled, RerunReplacesTheLeftoversAndAFinishedFolderIsRefused) {
+  testing::TempDir dir;
+  const std::string args =
+      "evaluate --task data/tasks/table_cylinders.yaml --gripper data/grippers/a_standard.yaml "
+      "--samples 200 --out ";
+  std::string out;
+  ASSERT_EQ(RunCli(args + dir.Path("whole") + " --threads 2", &out), 0) << out;
+  const std::int64_t episodes = testing::StoredEpisodes(dir.Path("whole/study.sqlite"));
+  ASSERT_GT(episodes, 40);
+
+  // One thread, so that the episodes come slowly enough to be caught part-way.
+  const std::string killed = dir.Path("killed");
+  const pid_t victim = testing::StartTool(args + killed + " --threads 1", dir.Path("k.log"));
+  ASSERT_TRUE(testing::WaitForEpisodes(victim, killed + "/study.sqlite", 5))
+      << "the evaluation ended before it could be killed";
+  kill(victim, SIGKILL);
+  ASSERT_EQ(testing::ExitCode(victim), -SIGKILL);
+  // Provably mid-evaluation: some episodes are committed, not all, and no report.
+  const std::int64_t stored = testing::StoredEpisodes(killed + "/study.sqlite");
+  EXPECT_GE(stored, 5);
+  ASSERT_LT(stored, episodes) << "the kill landed after the last episode";
+  ASSERT_FALSE(fs::exists(killed + "/report.json"));
+  // What a kill between the tables and the report would leave beside the store.
+  std::ofstream(killed + "/metrics.csv") << "left by the killed run\n";
+
+  ASSERT_EQ(RunCli(args + killed + " --threads 2", &out), 0) << out;
+  EXPECT_EQ(ReadFile(killed + "/metrics.csv"), ReadFile(dir.Path("whole/metrics.csv")));
+  EXPECT_EQ(ReadFile(killed + "/runs.csv"), ReadFile(dir.Path("whole/runs.csv")));
+  // One run with every episode once: the killed run's store did not survive into this one.
+  auto db = store::Store::Open(killed + "/study.sqlite");
+  ASSERT_EQ(db->Runs().size(), 1u);
+  EXPECT_EQ(static_cast<std::int64_t>(db->ReadEpisodes(db->Runs()[0].id).size()), episodes);
+  db.reset();
+
+  const std::string store_bytes = ReadFile(killed + "/study.sqlite");
+  const std::string report = ReadFile(killed + "/report.json");
+  EXPECT_EQ(RunCli(args + killed, &out), 2) << out;
+  EXPECT_NE(
+      out.find(killed + ": --out already holds a finished run (report.json); choose another folder "
+                        "or remove it"),
+      std::string::npos)
+      << out;
+  EXPECT_EQ(ReadFile(killed + "/study.sqlite"), store_bytes);
+  EXPECT_EQ(ReadFile(killed + "/report.json"), report);
 }
 
 TEST(EvaluateBadInput, ExampleTakesNoFiles) {

@@ -1,15 +1,10 @@
 // End-to-end: `gripper-eval study`, `merge` and `report` on a small study (2 grippers x 1
 // task x 2 seeds, small N): run whole, as 2 shards merged, and killed then resumed.
 
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
-#include <thread>
 
-#include "ge/store/store.h"
+#include "background_tool.h"
 #include "gtest/gtest.h"
 #include "temp_files.h"
 #include "tool_runner.h"
@@ -17,8 +12,12 @@
 namespace ge {
 namespace {
 
+using testing::ExitCode;
 using testing::ReadFile;
 using testing::RunTool;
+using testing::StartTool;
+using testing::StoredEpisodes;
+using testing::WaitForEpisodes;
 namespace fs = std::filesystem;
 
 std::string SmallStudy(const testing::TempDir& dir, int samples) {
@@ -28,49 +27,6 @@ std::string SmallStudy(const testing::TempDir& dir, int samples) {
                        "/grippers/c_flat.yaml]\ntasks: [" + data +
                        "/tasks/table_cylinders.yaml]\nseeds: 2\noverrides: {samples: " +
                        std::to_string(samples) + "}\n");
-}
-
-// Starts the tool in the background; its output goes to `log`.
-pid_t StartTool(const std::string& args, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string command =
-        "exec " + std::string(GE_BINARY) + " " + args + " >" + log + " 2>&1";
-    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
-
-// Episodes stored so far (0 while the store does not exist yet).
-std::int64_t StoredEpisodes(const std::string& path) {
-  if (!fs::exists(path)) return 0;
-  try {
-    auto db = store::Store::Open(path);
-    std::int64_t n = 0;
-    for (const store::RunRecord& r : db->Runs()) {
-      n += static_cast<std::int64_t>(db->ReadEpisodes(r.id).size());
-    }
-    return n;
-  } catch (const std::exception&) {
-    return 0;  // the schema is being created
-  }
-}
-
-// Waits until the background tool has stored `episodes` episodes; false if it ended first.
-bool WaitForEpisodes(pid_t pid, const std::string& store, std::int64_t episodes) {
-  for (int i = 0; i < 1200; ++i) {
-    if (waitpid(pid, nullptr, WNOHANG) == pid) return false;
-    if (StoredEpisodes(store) >= episodes) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
-}
-
-int ExitCode(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
 }
 
 TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
@@ -107,6 +63,10 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
       << "the study ended before it could be killed";
   kill(victim, SIGKILL);
   EXPECT_EQ(ExitCode(victim), -SIGKILL);
+  // Provably mid-study: fewer episodes committed than the whole study has.
+  ASSERT_LT(StoredEpisodes(resumed + "/study.sqlite"),
+            StoredEpisodes(dir.Path("whole/study.sqlite")))
+      << "the kill landed after the last episode";
   EXPECT_FALSE(fs::exists(resumed + "/report.json"));
   const testing::RunResult again = RunTool("study " + study + " --out " + resumed);
   ASSERT_EQ(again.exit_code, 0) << again.output;
