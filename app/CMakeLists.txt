@@ -24,6 +24,6 @@ set_target_properties(gripper-eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 ge_add_test(ge_app_test test/plots_test.cc test/progress_test.cc test/run_options_test.cc
   test/run_report_test.cc test/study_report_test.cc)
 if(GE_BUILD_TESTS)
-  target_link_libraries(ge_app_test PRIVATE ge_app opencv_core opencv_imgcodecs)
+  target_link_libraries(ge_app_test PRIVATE ge_app opencv_core opencv_imgproc opencv_imgcodecs)
   target_include_directories(ge_app_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)
 endif()

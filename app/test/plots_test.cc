@@ -7,6 +7,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -76,6 +77,24 @@ int CountColour(const cv::Mat& img, const cv::Vec3b& bgr) {
   return cv::countNonZero(mask);
 }
 
+// A legend swatch and a table swatch of each bar metric, 14 x 14 px each, filled.
+constexpr int kSwatchPixels = 2 * 14 * 14;
+
+// The bar chart's plot area: 100 px from the left, 540 px tall, its bottom 190 px above
+// the image's (the names, 66 px, then four 26 px table rows and a 20 px margin).
+cv::Rect GroupStrip(const cv::Mat& img, int gripper, int grippers) {
+  const int group = (img.cols - 130) / grippers;
+  return {100 + gripper * group, img.rows - 190 - 540, group, 540};
+}
+
+// The repeats chart is 1400 x 700 while its legend (a 24 px row per gripper and two more,
+// from y = 70, with 40 px below) fits: up to 22 grippers. Its panels lie left of the legend.
+constexpr int kRepeatsWidth = 1400, kRepeatsHeight = 700;
+cv::Mat Panels(const cv::Mat& img) { return img(cv::Rect(0, 0, img.cols * 3 / 4, img.rows)); }
+
+const std::vector<cv::Vec3b> kGripperColours = {
+    kSColour, kCColour, kWColour, {0, 94, 213}, {167, 121, 204}, {233, 180, 86}, {0, 0, 0}};
+
 class PlotsTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -90,6 +109,12 @@ class PlotsTest : public ::testing::Test {
   // Writes the bar chart and reads it back.
   cv::Mat Bars(const TaskSummary& task, const std::string& name = "bars.png") {
     WriteBarChart(task, dir_ / name);
+    return cv::imread((dir_ / name).string(), cv::IMREAD_UNCHANGED);
+  }
+
+  // Writes the repeats chart and reads it back.
+  cv::Mat Repeats(const TaskSummary& task, const std::string& name = "repeats.png") {
+    WriteRepeatsChart(task, dir_ / name);
     return cv::imread((dir_ / name).string(), cv::IMREAD_UNCHANGED);
   }
 
@@ -128,29 +153,48 @@ TEST_F(PlotsTest, BarChartOfFewGrippersKeepsTheMinimumWidth) {
 }
 
 TEST_F(PlotsTest, RepeatsChartDrawsEveryGrippersRunsInItsOwnColour) {
-  const fs::path png = dir_ / "repeats.png";
-  WriteRepeatsChart(SevenGrippers(), png);
-  const cv::Mat img = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat img = Repeats(SevenGrippers());
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.channels(), 3);
-  EXPECT_GE(img.cols, 1200);
-  EXPECT_GE(img.rows, 600);
-  EXPECT_LE(img.rows, 1000);
+  EXPECT_EQ(img.size(), cv::Size(kRepeatsWidth, kRepeatsHeight));
   // The panels only, left of the legend: twenty dots per gripper.
-  const cv::Mat panels = img(cv::Rect(0, 0, img.cols * 3 / 4, img.rows));
-  const std::vector<cv::Vec3b> palette = {kSColour,        kCColour,       kWColour, {0, 94, 213},
-                                          {167, 121, 204}, {233, 180, 86}, {0, 0, 0}};
-  for (const cv::Vec3b& colour : palette) {
-    EXPECT_GT(CountColour(panels, colour), 300) << colour;
+  for (const cv::Vec3b& colour : kGripperColours) {
+    EXPECT_GT(CountColour(Panels(img), colour), 300) << colour;
   }
 }
 
-TEST_F(PlotsTest, UndefinedMetricsAreLeftOutWithoutFailing) {
-  TaskSummary task = SevenGrippers();
+TEST_F(PlotsTest, AGripperWithoutDefinedMetricsHasNoBarsAndNoDots) {
+  const TaskSummary full = SevenGrippers();
+  TaskSummary task = full;
   task.grippers[3] = Summarize("d_no_targets", {{1, {}, {}, {}, {}}, {2, {}, {}, {}, {}}});
-  EXPECT_NO_THROW(WriteBarChart(task, dir_ / "undefined_bars.png"));
-  EXPECT_NO_THROW(WriteRepeatsChart(task, dir_ / "undefined_repeats.png"));
+  const cv::Mat bars = Bars(task, "undefined_bars.png");
+  ASSERT_FALSE(bars.empty());
+  // The layout depends on the number of grippers only.
+  EXPECT_EQ(bars.size(), Bars(full).size());
+  for (int g = 0; g < 7; ++g) {
+    const cv::Mat strip = bars(GroupStrip(bars, g, 7));
+    for (const cv::Vec3b& colour : {kSColour, kCColour, kWColour}) {
+      if (g == 3) {
+        EXPECT_EQ(CountColour(strip, colour), 0) << colour;  // "n/a" in muted grey instead
+      } else {
+        // 40 px wide, and over 100 px tall: the lowest, e's S, is a quarter of the best.
+        EXPECT_GT(CountColour(strip, colour), 40 * 100) << g << " " << colour;
+      }
+    }
+  }
+  // d's runs have no S: none is drawn in its colour; the others' are.
+  const cv::Mat repeats = Repeats(task, "undefined_repeats.png");
+  ASSERT_EQ(repeats.size(), cv::Size(kRepeatsWidth, kRepeatsHeight));
+  for (std::size_t g = 0; g < kGripperColours.size(); ++g) {
+    if (g == 3) {
+      EXPECT_EQ(CountColour(Panels(repeats), kGripperColours[g]), 0);
+    } else {
+      EXPECT_GT(CountColour(Panels(repeats), kGripperColours[g]), 300) << g;
+    }
+  }
+}
 
+TEST_F(PlotsTest, WithoutAnySuccessOnlyTheWSwatchesAndTheCPanelAreLeft) {
   TaskSummary no_successes = SevenGrippers();
   for (GripperSummary& g : no_successes.grippers) {
     for (RepeatPoint& run : g.repeats) run.W = run.W20 = std::nullopt;
@@ -159,17 +203,55 @@ TEST_F(PlotsTest, UndefinedMetricsAreLeftOutWithoutFailing) {
   const cv::Mat img = Bars(no_successes, "no_w_bars.png");
   ASSERT_FALSE(img.empty());
   EXPECT_GT(CountColour(img, kSColour), 10000);
-  // Only the legend's and the table's swatches are left in W's colour.
-  EXPECT_LT(CountColour(img, kWColour), 1000);
-  EXPECT_NO_THROW(WriteRepeatsChart(no_successes, dir_ / "no_w_repeats.png"));
-  EXPECT_NO_THROW(WriteBarChart({"empty", {}}, dir_ / "empty_bars.png"));
-  EXPECT_NO_THROW(WriteRepeatsChart({"empty", {}}, dir_ / "empty_repeats.png"));
+  EXPECT_EQ(CountColour(img, kWColour), kSwatchPixels);
+
+  // The C panel (left) plots S and C only, which did not change: it is drawn pixel for
+  // pixel as with W; everything that differs lies right of it, and there no run is drawn.
+  const cv::Mat with_w = Repeats(SevenGrippers());
+  const cv::Mat without = Repeats(no_successes, "no_w_repeats.png");
+  ASSERT_EQ(without.size(), cv::Size(kRepeatsWidth, kRepeatsHeight));
+  cv::Mat diff;
+  cv::absdiff(with_w, without, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  std::vector<cv::Point> changed;
+  cv::findNonZero(diff, changed);
+  ASSERT_FALSE(changed.empty());
+  int first_changed = without.cols;
+  for (const cv::Point& p : changed) first_changed = std::min(first_changed, p.x);
+  EXPECT_GT(first_changed, kRepeatsWidth / 4);
+  const cv::Mat left = without(cv::Rect(0, 0, first_changed, without.rows));
+  const cv::Mat right = Panels(without).colRange(first_changed, Panels(without).cols);
+  for (const cv::Vec3b& colour : kGripperColours) {
+    EXPECT_GT(CountColour(left, colour), 100) << colour;
+    EXPECT_EQ(CountColour(right, colour), 0) << colour;
+  }
+}
+
+TEST_F(PlotsTest, NoGrippersDrawOnlyTheSwatchesAndTheEmptyPanels) {
+  const cv::Mat bars = Bars({"empty", {}}, "empty_bars.png");
+  ASSERT_FALSE(bars.empty());
+  EXPECT_EQ(bars.cols, 900);  // the minimum width
+  for (const cv::Vec3b& colour : {kSColour, kCColour, kWColour}) {
+    EXPECT_EQ(CountColour(bars, colour), kSwatchPixels) << colour;
+  }
+  // No gripper: the legend names none, the panels say "no defined values" in grey.
+  const cv::Mat repeats = Repeats({"empty", {}}, "empty_repeats.png");
+  ASSERT_EQ(repeats.size(), cv::Size(kRepeatsWidth, kRepeatsHeight));
+  for (const cv::Vec3b& colour : kGripperColours) {
+    EXPECT_EQ(CountColour(repeats, colour), 0) << colour;
+  }
+  EXPECT_GT(CountColour(repeats, {110, 110, 110}), 100);  // the muted message
 }
 
 TEST_F(PlotsTest, OneSeedOnlyStillWrites) {
   const TaskSummary task = SevenGrippers(1);
   EXPECT_GT(CountColour(Bars(task), kCColour), 10000);
-  EXPECT_NO_THROW(WriteRepeatsChart(task, dir_ / "repeats.png"));
+  // One run per gripper, under its mean's cross: every gripper's colour is still drawn.
+  const cv::Mat repeats = Repeats(task);
+  ASSERT_EQ(repeats.size(), cv::Size(kRepeatsWidth, kRepeatsHeight));
+  for (const cv::Vec3b& colour : kGripperColours) {
+    EXPECT_GT(CountColour(Panels(repeats), colour), 50) << colour;
+  }
 }
 
 TEST_F(PlotsTest, AllSuccessRatiosZeroDrawNoSBars) {
@@ -180,9 +262,30 @@ TEST_F(PlotsTest, AllSuccessRatiosZeroDrawNoSBars) {
   }
   const cv::Mat img = Bars(task);
   ASSERT_FALSE(img.empty());
-  EXPECT_LT(CountColour(img, kSColour), 1000);
+  EXPECT_EQ(CountColour(img, kSColour), kSwatchPixels);
   EXPECT_GT(CountColour(img, kCColour), 10000);
-  EXPECT_NO_THROW(WriteRepeatsChart(task, dir_ / "repeats.png"));
+  // Every run and mean has S = 0: in each panel all marks stand on the one column of S = 0,
+  // so the coloured columns form two runs, each no wider than a mean's cross (19 px, plus
+  // 2 px of its strokes' caps on each side).
+  const cv::Mat repeats = Repeats(task);
+  ASSERT_EQ(repeats.size(), cv::Size(kRepeatsWidth, kRepeatsHeight));
+  cv::Mat coloured = cv::Mat::zeros(repeats.rows, repeats.cols * 3 / 4, CV_8U);
+  for (const cv::Vec3b& colour : kGripperColours) {
+    cv::Mat mask;
+    cv::inRange(Panels(repeats), colour, colour, mask);
+    coloured |= mask;
+  }
+  std::vector<int> widths;  // of the runs of columns holding a coloured pixel
+  for (int x = 0, run = 0; x <= coloured.cols; ++x) {
+    if (x < coloured.cols && cv::countNonZero(coloured.col(x)) > 0) {
+      ++run;
+    } else if (run > 0) {
+      widths.push_back(run);
+      run = 0;
+    }
+  }
+  ASSERT_EQ(widths.size(), 2u);
+  for (const int w : widths) EXPECT_LE(w, 19 + 4);
 }
 
 TEST_F(PlotsTest, UnwritablePathThrowsNamingItAndLeavesNothing) {

@@ -23,8 +23,29 @@ TEST(ObjectModelTest, LoadsTheRotorCapWithComputedMassProperties) {
   // The cap is symmetric about its z axis: the com lies on it.
   EXPECT_NEAR(object.mass_properties.com.x(), 0.0, 1e-4);
   EXPECT_NEAR(object.mass_properties.com.y(), 0.0, 1e-4);
-  EXPECT_GT(object.torque_radius, 0.05);
-  EXPECT_LT(object.torque_radius, 0.12);
+  // The torque radius is the farthest vertex from the centre of mass. Both from the mesh
+  // here: the centre of the solid by the divergence theorem, the sum over the tetrahedra
+  // (origin, a, b, c) of their signed volumes times their centroids.
+  double volume = 0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3i& t : object.mesh.triangles) {
+    const Eigen::Vector3d &a = object.mesh.vertices[t[0]], &b = object.mesh.vertices[t[1]],
+                          &c = object.mesh.vertices[t[2]];
+    const double v = a.dot(b.cross(c)) / 6;
+    volume += v;
+    moment += v * (a + b + c) / 4;
+  }
+  const Eigen::Vector3d com = moment / volume;
+  EXPECT_TRUE(object.mass_properties.com.isApprox(com, 1e-9));
+  double farthest = 0;
+  for (const Eigen::Vector3d& v : object.mesh.vertices) {
+    farthest = std::max(farthest, (v - com).norm());
+  }
+  EXPECT_NEAR(object.torque_radius, farthest, 1e-12);
+  // The cap stands 115 mm tall on z = 0 with its com 52 mm up: the farthest point is on its
+  // top, 64.4 mm away; its 22.5 mm bottom rim is 56.9 mm away, and measured from the mesh
+  // origin instead of the com the radius would be 116 mm.
+  EXPECT_NEAR(object.torque_radius, 0.0644, 1e-4);
 }
 
 TEST(ObjectModelTest, GivenComAndInertiaAreUsed) {

@@ -1,7 +1,9 @@
 #include "ge/pipeline/evaluation.h"
 
 #include "ge/core/reference.h"
+#include "ge/pipeline/sampling.h"
 #include "ge/store/store.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "temp_files.h"
 
@@ -129,8 +131,22 @@ TEST(EvaluationTest, AStoreFromOtherSettingsIsNotResumed) {
   const std::atomic<bool> stop{true};
   options.stop = &stop;
   Evaluate(ExampleTableTask(60), Reference("a_standard"), options, store.get(), run);
-  EXPECT_THROW(Evaluate(ExampleTableTask(61), Reference("a_standard"), options, store.get(), run),
-               std::runtime_error);
+  const std::vector<store::StageInfo> stages = store->Stages(run);
+  const store::StageInfo* stored = store::FindStage(stages, "samples");
+  ASSERT_NE(stored, nullptr);
+  // 61 targets take more draws than 60, so the first stage compared, the samples, differs.
+  const std::size_t now =
+      BuildGraspDatabases(ExampleTableTask(61), Reference("a_standard"), 5, 2, nullptr, 0)
+          .samples.size();
+  ASSERT_GT(static_cast<std::int64_t>(now), stored->count);
+  const std::string expected = "run " + std::to_string(run) + " of the store holds " +
+                               std::to_string(stored->count) + " samples, but " +
+                               std::to_string(now) +
+                               " were sampled now: the store was written with other settings "
+                               "or by another build";
+  EXPECT_THAT(
+      [&] { Evaluate(ExampleTableTask(61), Reference("a_standard"), options, store.get(), run); },
+      ::testing::ThrowsMessage<std::runtime_error>(::testing::StrEq(expected)));
 }
 
 }  // namespace
