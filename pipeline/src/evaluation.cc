@@ -106,6 +106,20 @@ struct EpisodeRunner {
   }
 };
 
+// The held targets (success or interference) left by the coverage filter: C's numerator.
+std::vector<GraspRecord> Covered(const std::vector<GraspRecord>& targets,
+                                 const std::vector<std::optional<EpisodeRecord>>& episodes,
+                                 const FilterParams& coverage) {
+  std::vector<GraspRecord> held;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const bool success_or_interference =
+        episodes[i] && (episodes[i]->outcome == Outcome::kSuccess ||
+                        episodes[i]->outcome == Outcome::kInterference);
+    if (success_or_interference) held.push_back(targets[i]);
+  }
+  return grasp::FilterSe3(held, coverage);
+}
+
 ApproachSummary SummarizeApproaches(const std::vector<TargetCost>& costs) {
   ApproachSummary a;
   std::vector<double> planned_seconds;
@@ -175,19 +189,14 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
 
   for (const TargetCost& cost : costs) e.simulated_steps += cost.steps;
   e.approach = SummarizeApproaches(costs);
-  std::vector<GraspRecord> held;
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (!episodes[i]) {
+  for (const auto& episode : episodes) {
+    if (episode) {
+      e.episodes.push_back(*episode);
+    } else {
       e.complete = false;
-      continue;
-    }
-    e.episodes.push_back(*episodes[i]);
-    const Outcome outcome = episodes[i]->outcome;
-    if (outcome == Outcome::kSuccess || outcome == Outcome::kInterference) {
-      held.push_back(targets[i]);
     }
   }
-  e.covered = grasp::FilterSe3(held, task.coverage_filter);
+  e.covered = Covered(targets, episodes, task.coverage_filter);
   e.seconds["episodes"] = clock.Seconds();
   // A run interrupted just after closing its episodes has these stages already.
   if (store && e.complete) {
