@@ -58,12 +58,13 @@ TEST(RunReportTest, CsvHasEveryCountOrTheOnesNamed) {
 }
 
 TEST(RunReportTest, JsonHasTheRowsFieldsWithNullForUndefined) {
-  EXPECT_EQ(RunJson(BeltRow(3, std::nullopt)).dump(),
-            "{\"task\":\"belt\",\"gripper\":\"a_standard\",\"seed\":3,\"S\":null,\"C\":null,"
-            "\"W\":0.25,\"W20\":0.5,\"counts\":{\"draws\":40,\"filtered_targets\":7,\"episodes\":7,"
-            "\"success\":2,\"interference\":1,\"covered\":2,\"failure\":3,\"unstable\":1,\"missed\":2,"
-            "\"dropped\":0,\"slipped\":0,\"low_wrench\":0,\"fixed_collision\":0,\"blocked\":0,"
-            "\"unreachable\":1}}");
+  EXPECT_EQ(
+      RunJson(BeltRow(3, std::nullopt)).dump(),
+      "{\"task\":\"belt\",\"gripper\":\"a_standard\",\"seed\":3,\"S\":null,\"C\":null,"
+      "\"W\":0.25,\"W20\":0.5,\"counts\":{\"draws\":40,\"filtered_targets\":7,\"episodes\":7,"
+      "\"success\":2,\"interference\":1,\"covered\":2,\"failure\":3,\"unstable\":1,\"missed\":2,"
+      "\"dropped\":0,\"slipped\":0,\"low_wrench\":0,\"fixed_collision\":0,\"blocked\":0,"
+      "\"unreachable\":1}}");
 }
 
 }  // namespace
