@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "ge/core/error.h"
@@ -39,28 +40,23 @@ Eigen::Isometry3d LevellingFrame(const Eigen::Vector3d& n, double offset,
   return X_AW;
 }
 
-}  // namespace
+void RequirePoints(const Points& points, const Scan& scan, const std::string& stage,
+                   const std::string& hint) {
+  if (points.empty()) {
+    throw InputError(scan.source + ": no points left after " + stage + " (" + hint + ")");
+  }
+}
 
-SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
-                 const std::vector<PlacedMesh>& parts, CaptureReport* report) {
-  GE_DEMAND(settings.IsValid());
-  CaptureReport r;
-  const auto require_points = [&](const Points& points, const std::string& stage,
-                                  const std::string& hint) {
-    if (points.empty()) {
-      throw InputError(scan.source + ": no points left after " + stage + " (" + hint + ")");
-    }
-  };
-
-  // Finite points, into the scan frame A.
-  r.points_in = static_cast<std::int64_t>(scan.points.size());
+// The scan's finite points in its frame A, cropped, thinned and cleaned of outliers.
+Points CleanPoints(const Scan& scan, const CaptureSettings& settings, CaptureReport* r) {
+  r->points_in = static_cast<std::int64_t>(scan.points.size());
   Points points;
   points.reserve(scan.points.size());
   for (const Eigen::Vector3d& p_S : scan.points) {
     if (p_S.allFinite()) points.push_back(scan.X_AS * p_S);
   }
-  r.finite = static_cast<std::int64_t>(points.size());
-  require_points(points, "dropping non-finite points", "the scan holds no valid measurement");
+  r->finite = static_cast<std::int64_t>(points.size());
+  RequirePoints(points, scan, "dropping non-finite points", "the scan holds no valid measurement");
 
   if (settings.crop) {
     const Eigen::AlignedBox3d& crop = *settings.crop;
@@ -68,8 +64,9 @@ SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
                                 [&](const Eigen::Vector3d& p) { return !crop.contains(p); }),
                  points.end());
   }
-  r.cropped = static_cast<std::int64_t>(points.size());
-  require_points(points, "the crop box", "capture.crop is in the scan frame A: check its bounds");
+  r->cropped = static_cast<std::int64_t>(points.size());
+  RequirePoints(points, scan, "the crop box",
+                "capture.crop is in the scan frame A: check its bounds");
 
   if (settings.voxel_size > 0) {
     if (internal::VoxelGridCells(points, settings.voxel_size) > INT_MAX) {
@@ -80,69 +77,84 @@ SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
     }
     points = internal::VoxelDownsample(points, settings.voxel_size);
   }
-  r.downsampled = static_cast<std::int64_t>(points.size());
-  require_points(points, "the voxel grid", "capture.voxel_size");
+  r->downsampled = static_cast<std::int64_t>(points.size());
+  RequirePoints(points, scan, "the voxel grid", "capture.voxel_size");
 
   if (settings.outlier_neighbours > 0) {
     points = internal::RemoveStatisticalOutliers(points, settings.outlier_neighbours,
                                                  settings.outlier_stddev);
   }
-  r.inliers = static_cast<std::int64_t>(points.size());
-  require_points(points, "outlier removal",
-                 "raise capture.outlier_stddev, or set capture.outlier_neighbours to 0");
+  r->inliers = static_cast<std::int64_t>(points.size());
+  RequirePoints(points, scan, "outlier removal",
+                "raise capture.outlier_stddev, or set capture.outlier_neighbours to 0");
+  return points;
+}
 
-  // Levelling: the dominant plane becomes z = 0 of the task frame W.
-  const Eigen::Vector3d p_AS = scan.X_AS.translation();
-  if (settings.level) {
-    const internal::PlaneFit fit = internal::FitPlane(points, settings.plane_distance);
-    const auto needed = std::max<std::int64_t>(
-        3,
-        static_cast<std::int64_t>(std::ceil(kMinPlaneShare * static_cast<double>(points.size()))));
-    if (fit.found && static_cast<std::int64_t>(fit.inliers.size()) >= needed) {
-      Eigen::Vector3d n = fit.normal;
-      double offset = fit.offset;
-      if (n.dot(p_AS) - offset < 0) {
-        n = -n;
-        offset = -offset;
-      }
-      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-      for (int i : fit.inliers) centroid += points[i];
-      centroid /= static_cast<double>(fit.inliers.size());
-      r.plane_found = true;
-      r.plane_normal_A = n;
-      r.plane_offset_A = offset;
-      r.plane_inliers = static_cast<std::int64_t>(fit.inliers.size());
-      r.X_WA = LevellingFrame(n, offset, centroid).inverse();
-    }
+// Levelling: when the dominant plane holds enough of the points, r->X_WA makes it z = 0
+// of the task frame W, its normal towards the sensor at p_AS; otherwise r->X_WA is left.
+void Level(const Points& points, const Eigen::Vector3d& p_AS, double plane_distance,
+           CaptureReport* r) {
+  const internal::PlaneFit fit = internal::FitPlane(points, plane_distance);
+  const auto needed = std::max<std::int64_t>(
+      3, static_cast<std::int64_t>(std::ceil(kMinPlaneShare * static_cast<double>(points.size()))));
+  if (!fit.found || static_cast<std::int64_t>(fit.inliers.size()) < needed) return;
+  Eigen::Vector3d n = fit.normal;
+  double offset = fit.offset;
+  if (n.dot(p_AS) - offset < 0) {
+    n = -n;
+    offset = -offset;
   }
-  for (Eigen::Vector3d& p : points) p = r.X_WA * p;
-  r.sensor_origin_W = r.X_WA * p_AS;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i : fit.inliers) centroid += points[i];
+  centroid /= static_cast<double>(fit.inliers.size());
+  r->plane_found = true;
+  r->plane_normal_A = n;
+  r->plane_offset_A = offset;
+  r->plane_inliers = static_cast<std::int64_t>(fit.inliers.size());
+  r->X_WA = LevellingFrame(n, offset, centroid).inverse();
+}
 
-  r.removed_parts = internal::RemovePartPoints(parts, settings.remove_tolerance, &points);
-  r.inserted = static_cast<std::int64_t>(points.size());
-  require_points(points, "removing the object and neighbours",
-                 "every point lies within capture.remove_tolerance of a part: check their "
-                 "poses");
-
-  // Ray insertion: free space carved from the sensor to each point, the points occupied.
+// Ray insertion: free space carved from the sensor to each point, the points occupied.
+std::unique_ptr<SceneMap::Impl> InsertRays(const Points& points_W, const Eigen::Vector3d& sensor_W,
+                                           const CaptureSettings& settings) {
   auto impl = std::make_unique<SceneMap::Impl>(settings.resolution);
   octomap::OcTree& tree = impl->tree;
   octomap::Pointcloud cloud;
-  cloud.reserve(points.size());
-  for (const Eigen::Vector3d& p : points) {
+  cloud.reserve(points_W.size());
+  for (const Eigen::Vector3d& p : points_W) {
     cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                     static_cast<float>(p.z()));
   }
-  const Eigen::Vector3d& o = r.sensor_origin_W;
-  const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()),
-                                static_cast<float>(o.z()));
+  const octomap::point3d origin(static_cast<float>(sensor_W.x()), static_cast<float>(sensor_W.y()),
+                                static_cast<float>(sensor_W.z()));
   tree.insertPointCloud(cloud, origin, settings.max_range > 0 ? settings.max_range : -1.0,
                         /*lazy_eval=*/false, /*discretize=*/true);
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
   tree.prune();
+  return impl;
+}
 
-  const internal::VoxelCounts counts = internal::CountVoxels(tree);
+}  // namespace
+
+SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
+                 const std::vector<PlacedMesh>& parts, CaptureReport* report) {
+  GE_DEMAND(settings.IsValid());
+  CaptureReport r;
+  Points points = CleanPoints(scan, settings, &r);
+  const Eigen::Vector3d p_AS = scan.X_AS.translation();
+  if (settings.level) Level(points, p_AS, settings.plane_distance, &r);
+  for (Eigen::Vector3d& p : points) p = r.X_WA * p;
+  r.sensor_origin_W = r.X_WA * p_AS;
+
+  r.removed_parts = internal::RemovePartPoints(parts, settings.remove_tolerance, &points);
+  r.inserted = static_cast<std::int64_t>(points.size());
+  RequirePoints(points, scan, "removing the object and neighbours",
+                "every point lies within capture.remove_tolerance of a part: check their "
+                "poses");
+
+  std::unique_ptr<SceneMap::Impl> impl = InsertRays(points, r.sensor_origin_W, settings);
+  const internal::VoxelCounts counts = internal::CountVoxels(impl->tree);
   r.occupied_voxels = counts.occupied;
   r.free_voxels = counts.free;
   if (report) *report = r;
