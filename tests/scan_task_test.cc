@@ -50,6 +50,7 @@ TEST(ScanTask, AJawInTheScannedMugIsRejectedAndFreeSpaceAboveTheTableIsNot) {
   EXPECT_EQ(planner.Plan(mug, 1).status, planning::PlanStatus::kInvalidGoal);
   // It is the scan that stands there: without the map the same pose is free.
   TaskSpec bare = task;
+  bare.environment.capture.reset();
   bare.environment.map = OccupancyMap();
   EXPECT_TRUE(planning::ApproachPlanner(bare, gripper, bare.planning)
                   .PoseIsValid(mug, bare.X_WO * mug.X_OG));

@@ -1,8 +1,11 @@
 #include "ge/collision/solid_world.h"
 
+#include "ge/core/error.h"
+
 namespace ge::collision {
 
 void SolidWorld::AddEnvironment(const Environment& environment) {
+  GE_DEMAND(environment.MapResolved());
   for (const Plane& plane : environment.planes) {
     world_.Add(Shape::FromPlane(plane), Eigen::Isometry3d::Identity());
   }

@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "ge/collision/gripper_geometry.h"
+#include "ge/collision/solid_world.h"
 #include "gtest/gtest.h"
 
 namespace ge::collision {
@@ -122,6 +123,25 @@ TEST(CollisionWorldTest, MapQueriesFromManyThreadsGiveTheSameAnswers) {
   }
   for (std::thread& t : threads) t.join();
   for (const std::vector<bool>& hits : got) EXPECT_EQ(hits, expected);
+}
+
+}  // namespace
+}  // namespace ge::collision
+
+namespace ge::collision {
+namespace {
+
+// A task that names a map must have it resolved (scene::ResolveMap) before any check is
+// built, or the checks would run without the map's obstacles.
+TEST(SolidWorldDeathTest, AnUnresolvedNamedMapIsABug) {
+  Environment named;
+  named.octomap_file = "cell.bt";
+  SolidWorld solids;
+  EXPECT_DEATH(solids.AddEnvironment(named), "MapResolved");
+  // Resolved, even to a map with no occupied voxel, it is fine.
+  named.map.resolution = 0.005;
+  solids.AddEnvironment(named);
+  EXPECT_FALSE(solids.Collides({}));
 }
 
 }  // namespace

@@ -71,6 +71,7 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std
         MakeBodySpec(n.object, DecomposeConvex(n.object.mesh, decomposition, cache_dir)));
     d.X_WN.push_back(n.X_WN);
   }
+  GE_DEMAND(task.environment.MapResolved());
   d.map_boxes = internal::MergeVoxels(task.environment.map, task.environment.planes);
   if (!task.environment.map.empty()) {
     const double voxel = std::pow(task.environment.map.resolution, 3);

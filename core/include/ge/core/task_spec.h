@@ -32,6 +32,10 @@ struct Environment {
   std::string octomap_file;                // `octomap: scene.bt`, a map captured before
   std::optional<CaptureSettings> capture;  // `capture: {...}`, a scan captured on the fly
   OccupancyMap map;  // from either, filled by scene::ResolveMap before any model is built
+
+  /// False while a named map (`octomap` or `capture`) has not been resolved into `map`:
+  /// models built then would miss its obstacles.
+  bool MapResolved() const { return (octomap_file.empty() && !capture) || map.resolution > 0; }
 };
 
 /// A movable object beside the target: it may be pushed (interference) but not collided
