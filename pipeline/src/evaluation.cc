@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "episode_writer.h"
+#include "ge/core/error.h"
 #include "ge/core/parallel.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/planning/approach_planner.h"
@@ -27,10 +28,11 @@ std::vector<std::optional<EpisodeRecord>> StoredEpisodes(const store::Store& sto
   for (const EpisodeRecord& e : store.ReadEpisodes(run)) {
     const auto it = index.find(e.grasp_id);
     if (it == index.end()) {
-      throw std::runtime_error("run " + std::to_string(run) + " of the store has an episode for " +
-                               "grasp " + std::to_string(e.grasp_id) +
-                               ", which is not a filtered target now: the store was written "
-                               "with other settings or by another build");
+      ThrowInputError({store.path()}, "run " + std::to_string(run) +
+                                          " of the store has an episode for grasp " +
+                                          std::to_string(e.grasp_id) +
+                                          ", which is not a filtered target now: the store was "
+                                          "written with other settings or by another build");
     }
     episodes[it->second] = e;
   }

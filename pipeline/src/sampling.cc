@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "ge/collision/gripper_geometry.h"
+#include "ge/core/error.h"
 #include "ge/core/hash.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/grasp/target_check.h"
@@ -30,11 +31,12 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
     if (!it) {
       store->WriteGraspStage(run, stage, grasps, db.seconds[stage]);
     } else if (it->count != static_cast<std::int64_t>(grasps.size())) {
-      throw std::runtime_error("run " + std::to_string(run) + " of the store holds " +
-                               std::to_string(it->count) + " " + stage + ", but " +
-                               std::to_string(grasps.size()) +
-                               " were sampled now: the store was written with other settings "
-                               "or by another build");
+      ThrowInputError({store->path()},
+                      "run " + std::to_string(run) + " of the store holds " +
+                          std::to_string(it->count) + " " + stage + ", but " +
+                          std::to_string(grasps.size()) +
+                          " were sampled now: the store was written with other settings or "
+                          "by another build");
     }
   };
   {

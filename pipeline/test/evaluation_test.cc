@@ -139,14 +139,15 @@ TEST(EvaluationTest, AStoreFromOtherSettingsIsNotResumed) {
       BuildGraspDatabases(ExampleTableTask(61), Reference("a_standard"), 5, 2, nullptr, 0)
           .samples.size();
   ASSERT_GT(static_cast<std::int64_t>(now), stored->count);
-  const std::string expected = "run " + std::to_string(run) + " of the store holds " +
-                               std::to_string(stored->count) + " samples, but " +
-                               std::to_string(now) +
+  // The user's error (exit 2), naming the store: a folder reused with other settings.
+  const std::string expected = dir.Path("study.sqlite") + ": run " + std::to_string(run) +
+                               " of the store holds " + std::to_string(stored->count) +
+                               " samples, but " + std::to_string(now) +
                                " were sampled now: the store was written with other settings "
                                "or by another build";
   EXPECT_THAT(
       [&] { Evaluate(ExampleTableTask(61), Reference("a_standard"), options, store.get(), run); },
-      ::testing::ThrowsMessage<std::runtime_error>(::testing::StrEq(expected)));
+      ::testing::ThrowsMessage<InputError>(::testing::StrEq(expected)));
 }
 
 }  // namespace

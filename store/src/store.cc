@@ -232,6 +232,8 @@ class Store::Impl {
 
   void Initialize();
 
+  const std::string& path() const { return path_; }
+
   [[noreturn]] void Fail(std::string_view doing) const {
     throw std::runtime_error(path_ + ": " + std::string(doing) + ": " + sqlite3_errmsg(db_.get()));
   }
@@ -431,6 +433,8 @@ std::unique_ptr<Store> Store::Open(const std::string& path) {
   impl->Initialize();
   return std::unique_ptr<Store>(new Store(std::move(impl)));
 }
+
+const std::string& Store::path() const { return impl_->path(); }
 
 std::int64_t Store::BeginRun(const RunInfo& info) {
   GE_DEMAND(Contains(kRunKinds, info.kind));

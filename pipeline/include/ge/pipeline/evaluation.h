@@ -63,7 +63,8 @@ struct Evaluation {
 /// (an interrupted one) is resumed: its episodes are kept, not simulated again. Episodes
 /// run on options.threads threads, each with its own Bullet workspace; an episode depends
 /// only on its grasp and the scene, so the result does not depend on the thread count or
-/// on where a run was interrupted. Store failures throw std::runtime_error.
+/// on where a run was interrupted. Store failures throw std::runtime_error; a store written
+/// with other settings throws InputError naming it.
 Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run);
 

@@ -30,7 +30,7 @@ struct GraspDatabases {
 /// Samples and targets -> SE(3) filters (SPEC §2.1-2.3), each stage written to `store` (when
 /// not null) under `run` in one transaction as soon as it is done. Stages the run already
 /// has (a resumed run) are not written again; a stored stage whose size differs from the
-/// one built now throws std::runtime_error.
+/// one built now throws InputError naming the store (it was written with other settings).
 GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gripper,
                                    std::uint64_t seed, int threads, store::Store* store,
                                    std::int64_t run);

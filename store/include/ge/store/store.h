@@ -84,6 +84,9 @@ class Store {
 
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
+
+  /// The file, as Open was given it: for messages.
+  const std::string& path() const;
   ~Store();
 
   /// Adds a run with status 'running' and returns its id.
