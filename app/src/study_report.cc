@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <tuple>
 
 #include "ge/core/error.h"
@@ -55,7 +56,7 @@ StudyLayout ReadLayout(const store::Store& db, const std::string& store_path) {
   return layout;
 }
 
-std::int64_t StageCount(const std::vector<store::StageInfo>& stages, const std::string& name) {
+std::int64_t StageCount(const std::vector<store::StageInfo>& stages, std::string_view name) {
   const store::StageInfo* stage = store::FindStage(stages, name);
   return stage ? stage->count : 0;
 }
@@ -65,7 +66,7 @@ StoredRun ReadRun(const store::Store& db, const store::RunRecord& record) {
   const std::vector<EpisodeRecord> episodes = db.ReadEpisodes(record.id);
   const metrics::GripperMetrics m = metrics::ComputeGripperMetrics(
       episodes, StageCount(stages, "filtered_targets"), StageCount(stages, "filtered_samples"),
-      StageCount(stages, std::string(store::kCoveredDatabase)));
+      StageCount(stages, store::kCoveredDatabase));
   // The sampler's counts live in the summary; the databases' in their stages.
   const Json summary = Json::parse(record.summary_json);
   return {MakeRunRow(record.info.task_file, record.info.gripper_file, record.info.seed, m,

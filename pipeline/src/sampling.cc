@@ -23,9 +23,8 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
   // episodes see exactly the grasps an uninterrupted run would.
   const std::vector<store::StageInfo> written =
       store ? store->Stages(run) : std::vector<store::StageInfo>();
-  auto record = [&](const char* stage, const std::vector<GraspRecord>& grasps,
-                    const Stopwatch& clock) {
-    db.seconds[stage] = clock.Seconds();
+  auto record = [&](const char* stage, const std::vector<GraspRecord>& grasps, double seconds) {
+    db.seconds[stage] = seconds;
     if (!store) return;
     const store::StageInfo* it = store::FindStage(written, stage);
     if (!it) {
@@ -49,19 +48,19 @@ GraspDatabases BuildGraspDatabases(const TaskSpec& task, const GripperDesign& gr
     db.targets = std::move(set.targets);
     db.sampler = set.counts;
     db.sampler_exhausted = set.exhausted;
-    record("samples", db.samples, clock);
+    record("samples", db.samples, clock.Seconds());
     // The targets are checked as they are drawn: their time is in the samples stage.
-    record("targets", db.targets, Stopwatch());
+    record("targets", db.targets, 0);
   }
   {
     const Stopwatch clock;
     db.filtered_samples = grasp::FilterSe3(db.samples, task.coverage_filter);
-    record("filtered_samples", db.filtered_samples, clock);
+    record("filtered_samples", db.filtered_samples, clock.Seconds());
   }
   {
     const Stopwatch clock;
     db.filtered_targets = grasp::FilterSe3(db.targets, task.filter);
-    record("filtered_targets", db.filtered_targets, clock);
+    record("filtered_targets", db.filtered_targets, clock.Seconds());
   }
   return db;
 }
