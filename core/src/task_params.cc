@@ -128,6 +128,9 @@ std::vector<ParamField<SimParams>> SimFields() {
       NumberField(
           "lift_speed", &P::lift_speed, [](const P& p) { return p.lift_speed > 0; }, kPositive),
       NumberField(
+          "lift_acceleration", &P::lift_acceleration,
+          [](const P& p) { return p.lift_acceleration > 0; }, kPositive),
+      NumberField(
           "hold_time", &P::hold_time, [](const P& p) { return p.hold_time >= 0; }, kZeroOrMore),
       BoolField("shake", &P::shake),
       NumberField(

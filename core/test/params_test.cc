@@ -35,8 +35,8 @@ TEST(ParamsTest, DefaultsValidate) {
 }
 
 TEST(ParamsTest, EverySimParamsFieldIsDescribed) {
-  // 25 members, SimParams' whole list: a new member needs a key in the task file.
-  EXPECT_EQ(SimParams::Spec().fields.size(), 25u);
+  // 26 members, SimParams' whole list: a new member needs a key in the task file.
+  EXPECT_EQ(SimParams::Spec().fields.size(), 26u);
 }
 
 // Outside a file, a message names the field as the file would and quotes the value in the

@@ -154,6 +154,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
   const sim::SimModel model(task, gripper, options.cache_dir);
   e.object_geometry = model.ObjectGeometryReport();
   e.map_geometry = model.MapGeometryReport();
+  e.settling = model.SettlingReport();
   const std::vector<GraspRecord>& targets = e.databases.filtered_targets;
   const auto n = static_cast<std::int64_t>(targets.size());
   std::vector<std::optional<EpisodeRecord>> episodes =

@@ -70,6 +70,8 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
           {"approach_speed_m_s", p.approach_speed},
           {"settle_time_s", p.settle_time},
           {"lift_height_m", p.lift_height},
+          {"lift_speed_m_s", p.lift_speed},
+          {"lift_acceleration_m_s2", p.lift_acceleration},
           {"hold_time_s", p.hold_time},
           {"shake", p.shake},
           {"max_time_s", p.max_time},
@@ -106,6 +108,7 @@ nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
           {"approach", ApproachJson(e.approach)},
           {"collision_geometry", e.object_geometry},
           {"map_geometry", e.map_geometry},
+          {"settling", e.settling},
           {"resumed_episodes", e.resumed_episodes},
           {"simulated_steps", e.simulated_steps},
           {"timings_s", e.seconds}};

@@ -10,6 +10,9 @@
 namespace ge::sim::internal {
 namespace {
 
+constexpr double kRestMotion = 1e-4;            // m
+constexpr double kRestTurn = 0.1 * M_PI / 180;  // rad
+
 // One pose per time step along `path`: `step` metres per step, a turn counted as the arc
 // that a point `reach` from the TCP sweeps. Starts with path.front(), ends with path.back().
 std::vector<Eigen::Isometry3d> ApproachPoses(const std::vector<Eigen::Isometry3d>& path,
@@ -85,6 +88,19 @@ void GatherPatches(Episode* e) {
               {X_OW * p_W, (X_OW.linear() * n_W).normalized(), c.m_combinedFriction});
         });
   }
+}
+
+// The height (m) after t seconds of a lift to `height` that speeds up at `a` to `v`, goes on
+// at v, and slows at `a` to a stop; a short lift never reaches v. Returns `height` after.
+double LiftHeight(double t, double height, double v, double a) {
+  if (height <= 0) return 0;
+  v = std::min(v, std::sqrt(height * a));  // a short lift peaks halfway
+  const double ramp = v / a;
+  const double total = height / v + ramp;
+  if (t >= total) return height;
+  if (t < ramp) return a * t * t / 2;
+  if (t > total - ramp) return height - a * (total - t) * (total - t) / 2;
+  return v * (t - ramp / 2);
 }
 
 bool BothJawsTouch(const EpisodeWorld& w) {
@@ -175,14 +191,12 @@ bool Lift(Episode* e) {
   e->monitor.set_phase("lift");
   const SimParams& p = e->p;
   e->X_GP_lift = e->X_WG.inverse() * e->world.X_WP();
-  const int lift_steps =
-      std::max(1, static_cast<int>(std::ceil(p.lift_height / p.lift_speed / p.time_step)));
-  for (int i = 1; i <= lift_steps; ++i) {
-    const Eigen::Isometry3d X_WGt =
-        Eigen::Translation3d(Eigen::Vector3d(0, 0, p.lift_height * i / lift_steps)) * e->X_WG;
+  for (int i = 1;; ++i) {
+    const double z = LiftHeight(i * p.time_step, p.lift_height, p.lift_speed, p.lift_acceleration);
+    const Eigen::Isometry3d X_WGt = Eigen::Translation3d(Eigen::Vector3d(0, 0, z)) * e->X_WG;
     if (!e->StepInTime(X_WGt, -e->m.gripper.max_speed)) return false;
+    if (z == p.lift_height) return true;
   }
-  return true;
 }
 
 bool Hold(Episode* e) {
@@ -212,10 +226,13 @@ void Measure(Episode* e) {
   e->figures.slip = (X_GP_end.translation() - e->X_GP_lift.translation()).norm();
   for (size_t i = 0; i < w.neighbours.size(); ++i) {
     const Eigen::Isometry3d X_end = FromBt(w.neighbours[i]->getWorldTransform());
+    const double moved = (X_end.translation() - w.X_WN0[i].translation()).norm();
+    const double turned = RotationAngle(w.X_WN0[i].linear().transpose() * X_end.linear());
+    // Below 0.1 mm and 0.1 deg a neighbour is at rest: a resting body's contacts, made afresh
+    // in each episode's world, let it creep some 10 um, which is nothing the gripper did.
+    if (moved < kRestMotion && turned < kRestTurn) continue;
     e->figures.interference +=
-        thresholds.translation_weight * (X_end.translation() - w.X_WN0[i].translation()).norm() +
-        thresholds.rotation_weight *
-            RotationAngle(w.X_WN0[i].linear().transpose() * X_end.linear());
+        thresholds.translation_weight * moved + thresholds.rotation_weight * turned;
   }
   e->figures.held = BothJawsTouch(w);
   for (int j = 0; j < 2; ++j) {

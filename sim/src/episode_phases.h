@@ -49,7 +49,7 @@ bool Approach(Episode* e);
 bool Close(Episode* e);
 // Squeezes until the part rests, then settle_time longer.
 bool Squeeze(Episode* e);
-// Lifts along world +z by lift_height.
+// Lifts along world +z by lift_height: up to lift_speed at lift_acceleration, and to a stop.
 bool Lift(Episode* e);
 // Holds the lifted pose (shaking if asked) and gathers the contact patches.
 bool Hold(Episode* e);

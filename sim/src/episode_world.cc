@@ -56,11 +56,31 @@ class JawCoupling : public btTypedConstraint {
 EpisodeWorld::EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shapes,
                            const Eigen::Isometry3d& X_WGpre, double opening)
     : touch_distance(m.params.touch_distance) {
+  AddScene(m, shapes);
+  AddGripper(m, shapes, X_WGpre, opening);
+  free_bodies = {object, jaws[0], jaws[1]};
+  free_bodies.insert(free_bodies.end(), neighbours.begin(), neighbours.end());
+}
+
+EpisodeWorld::EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shapes)
+    : touch_distance(m.params.touch_distance) {
+  AddScene(m, shapes);
+  free_bodies = {object};
+  free_bodies.insert(free_bodies.end(), neighbours.begin(), neighbours.end());
+}
+
+void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes) {
   const SimParams& p = m.params;
-  // The faster GJK-and-clipping contacts misjudge depths across the inner faces of a jaw
-  // made of several convex pieces (a part pressed into a V groove read 5-7 mm deep);
-  // the separating-axis test finds the true axis, at about 1.5 times the cost.
-  world.getDispatchInfo().m_enableSatConvex = m.jaw_hulls_C.size() > 1;
+  // Contacts from the separating-axis test, between every two hulls: clipping along GJK's
+  // normal (Bullet's default) gave a part pressed into a cutout's V groove 5-7 mm of depth, a
+  // box between flat jaws one or two flickering points per face (it spun about the grasp
+  // axis and fell at twice the force that holds it), and a lid on a part one point, on which
+  // it tipped into the part. With whole-face patches a 1 kg box with mu 0.4 is held from the
+  // Coulomb limit up, as it should be.
+  world.getDispatchInfo().m_enableSatConvex = true;
+  // A body on a plane touches it with a whole face from its first step, not one corner a
+  // step: the corner alone tips a resting neighbour by 1e-4 rad as an episode starts.
+  config.setPlaneConvexMultipointIterations();
   world.setGravity(btVector3(0, 0, -kGravity));
   btContactSolverInfo& info = world.getSolverInfo();
   info.m_numIterations = p.solver_iterations;
@@ -70,18 +90,14 @@ EpisodeWorld::EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shape
   for (const WorkspaceShapes::Static& s : shapes.statics()) {
     fixed.push_back(Add(s.shape, s.X_W, 0, btVector3(0, 0, 0), kEnvironmentFriction));
   }
-  const Eigen::Isometry3d X_WP0 = m.X_WO * m.object.X_OP;
-  object =
-      Add(shapes.object(), ToBt(X_WP0), m.object.mass, ToBt(m.object.inertia_P), m.object.friction);
+  object = Add(shapes.object(), ToBt(m.X_WO_rest * m.object.X_OP), m.object.mass,
+               ToBt(m.object.inertia_P), m.object.friction);
   for (size_t i = 0; i < m.neighbours.size(); ++i) {
     const BodySpec& n = m.neighbours[i];
     X_WN0.push_back(m.X_WN[i] * n.X_OP);
     neighbours.push_back(
         Add(shapes.neighbour(i), ToBt(X_WN0.back()), n.mass, ToBt(n.inertia_P), n.friction));
   }
-  AddGripper(m, shapes, X_WGpre, opening);
-  free_bodies = {object, jaws[0], jaws[1]};
-  free_bodies.insert(free_bodies.end(), neighbours.begin(), neighbours.end());
 }
 
 EpisodeWorld::~EpisodeWorld() {

@@ -21,6 +21,8 @@ struct EpisodeWorld {
   // The gripper starts open by `opening` (m) at X_WGpre.
   EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shapes,
                const Eigen::Isometry3d& X_WGpre, double opening);
+  // The scene without the gripper: for the part and its neighbours to settle in.
+  EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shapes);
   ~EpisodeWorld();
   EpisodeWorld(const EpisodeWorld&) = delete;
   EpisodeWorld& operator=(const EpisodeWorld&) = delete;
@@ -64,6 +66,8 @@ struct EpisodeWorld {
  private:
   btRigidBody* Add(btCollisionShape* shape, const btTransform& X, double mass,
                    const btVector3& inertia, double friction);
+  // The environment, the part and the neighbours at their rest poses.
+  void AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes);
   void AddGripper(const SimModel::Data& m, const WorkspaceShapes& shapes,
                   const Eigen::Isometry3d& X_WGpre, double opening);
 };

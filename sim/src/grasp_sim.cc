@@ -3,11 +3,16 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "bullet_shapes.h"
 #include "episode_phases.h"
+#include "episode_world.h"
 #include "ge/core/error.h"
 #include "ge/core/geometry.h"
 #include "ge/core/jaw_mesh.h"
@@ -42,6 +47,67 @@ BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& part
     for (const Eigen::Vector3d& p : hull) out.push_back(X_PO * p);
   }
   return spec;
+}
+
+// The largest distance from a body's com to its surface: at an angular speed w, no point of
+// it moves faster than w times this.
+double Reach(const BodySpec& body) {
+  double r = 0;
+  for (const auto& hull : body.hulls_P) {
+    for (const Eigen::Vector3d& v : hull) r = std::max(r, v.norm());
+  }
+  return r;
+}
+
+// Lets the part and its neighbours come to rest where the task puts them, for at most
+// max_time, and starts every episode there: placed by hand, bodies sink into their margins
+// or tip as soon as they are simulated, and an episode would count that as the gripper's
+// interference. Returns how far they moved, for the report.
+std::string SettleScene(SimModel::Data* d) {
+  d->X_WO_rest = d->X_WO;
+  const SimParams& p = d->params;
+  const internal::WorkspaceShapes shapes(*d);
+  internal::EpisodeWorld w(*d, shapes);
+  std::vector<const BodySpec*> specs{&d->object};
+  for (const BodySpec& n : d->neighbours) specs.push_back(&n);
+  std::vector<double> reach;
+  for (const BodySpec* b : specs) reach.push_back(Reach(*b));
+  // At rest for 0.1 s: a cube that fell 5 mm still rocks by 1e-4 rad after rest_time.
+  const int rest_steps = p.Steps(0.1);
+  const int max_steps = p.Steps(p.max_time);
+  int steps = 0;
+  for (int still = 0; steps < max_steps && still <= rest_steps; ++steps) {
+    w.world.stepSimulation(static_cast<btScalar>(p.time_step), 0);
+    bool at_rest = true;
+    for (size_t i = 0; i < specs.size(); ++i) {
+      const btRigidBody& b = *w.free_bodies[i];
+      at_rest =
+          at_rest && b.getLinearVelocity().length() + b.getAngularVelocity().length() * reach[i] <
+                         p.rest_speed;
+    }
+    still = at_rest ? still + 1 : 0;
+  }
+  // How far body i moved (mm, deg); its new pose is X_WO_rest or X_WN[i - 1].
+  auto moved = [&](size_t i, Eigen::Isometry3d* X_W) {
+    const Eigen::Isometry3d X_WP0 = (i == 0 ? d->X_WO : d->X_WN[i - 1]) * specs[i]->X_OP;
+    const Eigen::Isometry3d X_WP = internal::FromBt(w.free_bodies[i]->getWorldTransform());
+    *X_W = X_WP * specs[i]->X_OP.inverse();
+    return Eigen::Vector2d(1e3 * (X_WP.translation() - X_WP0.translation()).norm(),
+                           RotationAngle(X_WP0.linear().transpose() * X_WP.linear()) * 180 / M_PI);
+  };
+  const Eigen::Vector2d part = moved(0, &d->X_WO_rest);
+  Eigen::Vector2d most = Eigen::Vector2d::Zero();
+  for (size_t i = 1; i < specs.size(); ++i) most = most.cwiseMax(moved(i, &d->X_WN[i - 1]));
+  char report[200];
+  int n = std::snprintf(report, sizeof report, "%s after %.2f s; the part moved %.1f mm, %.1f deg",
+                        steps < max_steps ? "at rest" : "still moving", steps * p.time_step,
+                        part[0], part[1]);
+  if (specs.size() > 1) {
+    std::snprintf(report + n, sizeof report - n,
+                  "; of %zu neighbours, the most one moved %.1f mm, %.1f deg", specs.size() - 1,
+                  most[0], most[1]);
+  }
+  return report;
 }
 
 }  // namespace
@@ -98,11 +164,13 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std
       for (const Eigen::Vector3d& p : piece) out.push_back(p - com);
     }
   }
+  d.settling_report = SettleScene(&d);
 }
 
 SimModel::~SimModel() = default;
 std::string SimModel::ObjectGeometryReport() const { return data_->object_report; }
 std::string SimModel::MapGeometryReport() const { return data_->map_report; }
+std::string SimModel::SettlingReport() const { return data_->settling_report; }
 
 class SimWorkspace::Impl {
  public:

@@ -29,9 +29,10 @@ struct SimModel::Data {
   Thresholds thresholds;
   Environment environment;
   internal::BodySpec object;
-  Eigen::Isometry3d X_WO;
+  Eigen::Isometry3d X_WO;       // the task's: the frame of the grasps and the approach paths
+  Eigen::Isometry3d X_WO_rest;  // the part at the start of an episode: settled (SettleScene)
   std::vector<internal::BodySpec> neighbours;
-  std::vector<Eigen::Isometry3d> X_WN;
+  std::vector<Eigen::Isometry3d> X_WN;         // at rest: the task's poses, settled (SettleScene)
   std::vector<Eigen::AlignedBox3d> map_boxes;  // the occupancy map's voxels, merged, W frame
   // The jaw body: a box, or convex hulls, in its frame C at the jaw's com.
   Eigen::Vector3d jaw_box_size{Eigen::Vector3d::Zero()};
@@ -39,6 +40,7 @@ struct SimModel::Data {
   Eigen::Isometry3d X_JC{Eigen::Isometry3d::Identity()};
   std::string object_report;
   std::string map_report;
+  std::string settling_report;
 };
 
 }  // namespace ge::sim

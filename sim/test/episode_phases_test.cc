@@ -58,6 +58,30 @@ TEST(MeasureTest, InterferenceSumsEachNeighboursWeightedMotion) {
   EXPECT_NEAR(e.figures.interference, 2 * (0.05 + 0.02) + 0.5 * (0.3 + M_PI / 2), 1e-6);
 }
 
+// A neighbour the gripper never touches has no interference over a whole episode, even one
+// placed by hand 5 mm above the table: the scene settles before the episode starts, and the
+// start poses are the settled ones (before, a cube's 1 mm sink into its collision margin
+// during the episode read as 0.001 of interference, and with i_max 0 every success failed).
+TEST(MeasureTest, AnUntouchedNeighbourDoesNotInterfere) {
+  TaskSpec task = TableTask(0.5);
+  task.neighbours.push_back(Cube({0.1, 0.1, 0.01}, 0.1));    // on the table
+  task.neighbours.push_back(Cube({-0.1, 0.1, 0.015}, 0.1));  // 5 mm above it
+  task.thresholds.i_max = 0;
+  const SimModel model(task, Flat(0.5, 50), "");
+  // Fallen 5 mm, less the margin it rests on; the cube on the table sinks by far less.
+  EXPECT_EQ(model.SettlingReport(),
+            "at rest after 0.18 s; the part moved 1.0 mm, 0.0 deg; of 2 neighbours, the most one "
+            "moved 4.0 mm, 0.0 deg");
+  const WorkspaceShapes shapes(model.data());
+  Episode e(model.data(), shapes, TopGrasp(), {});
+  ASSERT_TRUE(Approach(&e) && Close(&e) && Squeeze(&e) && Lift(&e) && Hold(&e)) << e.monitor.note();
+  Measure(&e);
+  // Exactly: what the cubes creep on contacts made afresh in the episode's world (some 10 um)
+  // is under the 0.1 mm and 0.1 deg at which a body counts as moved.
+  EXPECT_EQ(e.figures.interference, 0);
+  EXPECT_EQ(Finish(&e).record.outcome, Outcome::kSuccess);
+}
+
 // A 50 g lid lying on the box is carried up with it by lift_height: interference without any
 // contact between the gripper and a neighbour. Counted by translation only (how far the lid
 // turns as it settles after the lift's jolt, some 0.05 rad, is no figure to predict), it is

@@ -133,24 +133,29 @@ TEST(GraspSimTest, FrictionlessJawsDropThePart) {
 }
 
 // Coulomb: two jaws squeezing with F each hold at most 2 mu F, so the 1 kg box with
-// mu = 0.4 hangs only above F = m g / (2 mu) = 12.3 N. The lift also reaches lift_speed v
-// at once: a rigid part with the surplus 2 mu F - m g to speed up with lags
-// m v^2 / (2 (2 mu F - m g)) behind the jaws before it keeps up with them.
+// mu = 0.4 hangs only above F = m g / (2 mu) = 12.3 N; while the lift speeds up at a, only
+// above m (g + a) / (2 mu) = 13.8 N. Between the two, a rigid part lags behind the jaws at
+// (g + a) - 2 mu F / m while they speed up, then catches up at 2 mu F / m - g.
 constexpr double kBoxMass = 1.0;   // kg, TableTask's box
 constexpr double kGravity = 9.81;  // m/s^2
 constexpr double kBoxMu = 0.4;
 
-double LiftStartSlip(double force) {
+// The rigid part's slip (m) on a lift that reaches speed v at acceleration a.
+double LiftStartSlip(double force, double a) {
   const double v = SimParams{}.lift_speed;
-  return kBoxMass * v * v / (2 * (2 * kBoxMu * force - kBoxMass * kGravity));
+  const double grip = 2 * kBoxMu * force / kBoxMass;  // the most friction can accelerate it
+  const double lag = kGravity + a - grip;             // while the jaws speed up
+  if (lag <= 0) return 0;
+  const double catch_up = grip - kGravity;  // afterwards
+  const double t = v / a;
+  const double slip_speed = lag * t;
+  return lag * t * t / 2 + slip_speed * slip_speed / (2 * catch_up);
 }
 
 TEST(GraspSimTest, BelowTheFrictionLimitTheBoxIsDroppedOrSlipped) {
-  const double limit = kBoxMass * kGravity / (2 * kBoxMu);
-  // 14 N is above the limit, but the lift's start takes 14 mm of slip, over slip_limit.
-  for (const double force : {7.0, 10.0, 12.0, 14.0}) {
+  ASSERT_LT(12.0, kBoxMass * kGravity / (2 * kBoxMu));
+  for (const double force : {7.0, 10.0, 12.0}) {
     SCOPED_TRACE("force " + std::to_string(force) + " N");
-    ASSERT_TRUE(force < limit || LiftStartSlip(force) > SimParams{}.slip_limit);
     const EpisodeOutcome out = Simulate(TableTask(kBoxMu), Flat(kBoxMu, force));
     EXPECT_EQ(out.record.outcome, Outcome::kFailure);
     EXPECT_TRUE(out.record.reason == FailureReason::kDropped ||
@@ -159,14 +164,33 @@ TEST(GraspSimTest, BelowTheFrictionLimitTheBoxIsDroppedOrSlipped) {
   }
 }
 
-// Twice the limit and more, the box holds, and slips no more than the lift's start makes a
-// rigid part slip, plus as much again for the give of the contacts.
-TEST(GraspSimTest, WellAboveTheFrictionLimitTheBoxHolds) {
-  for (const double force : {25.0, 30.0, 40.0}) {
+// A lift that jumps to full speed makes a rigid part lag v^2 / (2 (2 mu F / m - g)) behind
+// the jaws: 4.6, 3.2 and 2.4 mm at 18, 20 and 22 N. The box slips some 20 % less (the jaws'
+// contacts give; Bullet's friction is a pyramid, a little stronger than the cone off its
+// axes). Nearer the limit the box also turns about the grasp axis as it slips, and the
+// rigid figure no longer holds: at 13 N on the default lift it holds with 6 mm of slip.
+TEST(GraspSimTest, ALiftThatJumpsToFullSpeedSlipsTheBoxAsFarAsCoulombSays) {
+  TaskSpec task = TableTask(kBoxMu);
+  task.simulation.lift_acceleration = 1e6;
+  for (const double force : {18.0, 20.0, 22.0}) {
     SCOPED_TRACE("force " + std::to_string(force) + " N");
+    const EpisodeOutcome out = Simulate(task, Flat(kBoxMu, force));
+    const double expected = LiftStartSlip(force, task.simulation.lift_acceleration);
+    EXPECT_NEAR(out.record.slip, expected, 0.3 * expected) << out.note;
+    EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << out.note;
+  }
+}
+
+// Above m (g + a) / (2 mu) = 13.8 N the box holds at every force, and a rigid part would not
+// slip at all: what slips is the give of the contacts, under a millimetre. (Before the jaws'
+// contacts came from the separating-axis test, the box fell at 14, 15 and 30 N.)
+TEST(GraspSimTest, AboveTheFrictionLimitTheBoxHolds) {
+  for (const double force : {14.0, 16.0, 20.0, 25.0, 30.0, 40.0}) {
+    SCOPED_TRACE("force " + std::to_string(force) + " N");
+    ASSERT_EQ(LiftStartSlip(force, SimParams{}.lift_acceleration), 0);
     const EpisodeOutcome out = Simulate(TableTask(kBoxMu), Flat(kBoxMu, force));
     EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << ToString(out.record.reason) << out.note;
-    EXPECT_LE(out.record.slip, 2 * LiftStartSlip(force));
+    EXPECT_LE(out.record.slip, 0.001);
   }
 }
 

@@ -17,6 +17,9 @@ struct SimParams {
   double settle_time{1.5};    // then the squeeze goes on this long before the lift
   double lift_height{0.1};    // along world +z
   double lift_speed{0.2};
+  // Speeding up to lift_speed and slowing to a stop: a robot's linear move (a UR arm's
+  // default tool acceleration), not a jump to full speed that the grip must absorb at once.
+  double lift_acceleration{1.2};     // m/s^2
   double hold_time{0.5};             // held after the lift before the verdict
   bool shake{false};                 // shake about the lifted pose during the hold
   double max_time{8.0};              // simulated time budget of the whole episode

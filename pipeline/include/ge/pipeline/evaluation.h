@@ -55,6 +55,7 @@ struct Evaluation {
   std::int64_t simulated_steps{0};        // of the episodes simulated in this call
   std::string object_geometry;            // how the part's collision geometry was built
   std::string map_geometry;               // how the scanned map became boxes; "" for none
+  std::string settling;                   // how far the part and its neighbours settled
   std::map<std::string, double> seconds;  // wall time per stage
 };
 

@@ -35,6 +35,9 @@ class SimModel {
   std::string ObjectGeometryReport() const;
   /// How the occupancy map became static boxes ("" without a map), for the report.
   std::string MapGeometryReport() const;
+  /// How far the part and its neighbours moved as the scene settled, for the report:
+  /// episodes start from the settled scene, so that interference is what the gripper did.
+  std::string SettlingReport() const;
 
   struct Data;  // src/
   const Data& data() const { return *data_; }
