@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -34,8 +35,61 @@ std::map<Edge, EdgeUse> CountEdges(const TriangleMesh& mesh) {
   return edges;
 }
 
-// Closes each boundary loop with a fan from its centroid. The loops run along the
-// boundary edges in the direction opposite to their one triangle, so the cap's winding
+// The triangles whose new edges are shortest in all that close the loop (a minimum-weight
+// triangulation: dynamic programming over the loop's vertex intervals), as (loop[i],
+// loop[m], loop[j]) with i < m < j: they follow the loop's direction. A fan from the
+// centroid closed a slit with slivers from its middle to its far ends, between which the
+// sampler found grasps under 1 mm wide; the shortest edges zip the slit's sides together
+// instead. (Least area would not do: every triangulation of a flat hole has the same area.)
+bool FillLoop(const std::vector<int>& loop, const std::map<Edge, EdgeUse>& edges,
+              TriangleMesh* mesh) {
+  const int n = static_cast<int>(loop.size());
+  // A chord that is already an edge of the mesh would give that edge a third triangle.
+  auto taken = [&](int i, int j) {
+    return j - i > 1 && !(i == 0 && j == n - 1) &&
+           edges.count({std::min(loop[i], loop[j]), std::max(loop[i], loop[j])}) > 0;
+  };
+  auto length = [&](int i, int j) {
+    return (mesh->vertices[loop[j]] - mesh->vertices[loop[i]]).norm();
+  };
+  // cost[i][j]: the least length of chords closing loop[i..j] behind the chord (i, j);
+  // apex[i][j]: the third vertex of the triangle on that chord.
+  std::vector<std::vector<double>> cost(n, std::vector<double>(n, 0.0));
+  std::vector<std::vector<int>> apex(n, std::vector<int>(n, -1));
+  for (int span = 2; span < n; ++span) {
+    for (int i = 0; i + span < n; ++i) {
+      const int j = i + span;
+      double best = std::numeric_limits<double>::infinity();
+      for (int m = i + 1; m < j; ++m) {
+        const double c = cost[i][m] + cost[m][j];
+        if (c < best) {
+          best = c;
+          apex[i][j] = m;
+        }
+      }
+      cost[i][j] = best + (taken(i, j) ? std::numeric_limits<double>::infinity() : length(i, j));
+    }
+  }
+  if (!std::isfinite(cost[0][n - 1])) return false;  // every closure reuses an edge
+  std::vector<std::pair<int, int>> todo{{0, n - 1}};
+  while (!todo.empty()) {
+    const auto [i, j] = todo.back();
+    todo.pop_back();
+    if (j - i < 2) continue;
+    const int m = apex[i][j];
+    mesh->triangles.emplace_back(loop[i], loop[m], loop[j]);
+    todo.push_back({i, m});
+    todo.push_back({m, j});
+  }
+  return true;
+}
+
+// Longer loops are closed by a fan: the programme takes O(n^3) time, ~1 s at this length.
+constexpr size_t kMaxFilledLoop = 1000;
+
+// Closes each boundary loop: by shortest edges, or a loop longer than kMaxFilledLoop (or one
+// that cannot be closed without reusing an edge) by a fan from its centroid. The loops run along
+// the boundary edges in the direction opposite to their one triangle, so the closure's winding
 // matches its neighbours'.
 int CapHoles(const std::map<Edge, EdgeUse>& edges, TriangleMesh* mesh) {
   // boundary vertex -> following vertices of its loop (a pinch vertex has two)
@@ -52,6 +106,8 @@ int CapHoles(const std::map<Edge, EdgeUse>& edges, TriangleMesh* mesh) {
   int loops = 0;
   auto cap = [&](const std::vector<int>& loop) {
     if (loop.size() < 3) return;
+    ++loops;
+    if (loop.size() <= kMaxFilledLoop && FillLoop(loop, edges, mesh)) return;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (int i : loop) centroid += mesh->vertices[i];
     centroid /= static_cast<double>(loop.size());
@@ -60,7 +116,6 @@ int CapHoles(const std::map<Edge, EdgeUse>& edges, TriangleMesh* mesh) {
     for (size_t i = 0; i < loop.size(); ++i) {
       mesh->triangles.emplace_back(loop[i], loop[(i + 1) % loop.size()], c);
     }
-    ++loops;
   };
   while (!next.empty()) {
     // Walk the boundary; whenever the path comes back to a vertex on it, the stretch since

@@ -1,5 +1,7 @@
 #include "ge/core/mesh_io.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -71,6 +73,66 @@ TEST(MeshIoTest, OpenDoltMeshIsAnErrorUnlessCapped) {
   EXPECT_TRUE(again.watertight()) << again.boundary_edges << " boundary edges left";
   EXPECT_EQ(again.inconsistent_edges, 0);
   EXPECT_GT(mesh.SignedVolume(), 5e-5);
+}
+
+// A 100 x 2 x 10 mm slot box without its top: each long side of the 2 mm wide opening has 51
+// vertices. Each face is split along its length like the opening, wound outwards.
+TriangleMesh OpenSlot() {
+  constexpr int kSteps = 50;
+  TriangleMesh mesh;
+  auto vertex = [&](int i, int side, int top) {  // side 0: y = -1 mm, 1: y = +1 mm
+    return 4 * i + 2 * side + top;
+  };
+  for (int i = 0; i <= kSteps; ++i) {
+    for (int side = 0; side < 2; ++side) {
+      for (int top = 0; top < 2; ++top) {
+        mesh.vertices.emplace_back(0.1 * i / kSteps, side ? 0.001 : -0.001, top ? 0.01 : 0.0);
+      }
+    }
+  }
+  const Eigen::Vector3d centre(0.05, 0, 0.005);
+  auto quad = [&](int a, int b, int c, int d) {  // wound so that its normal points outwards
+    const Eigen::Vector3d& p = mesh.vertices[a];
+    const Eigen::Vector3d n = (mesh.vertices[b] - p).cross(mesh.vertices[c] - p);
+    if (n.dot(p - centre) < 0) std::swap(b, d);
+    mesh.triangles.emplace_back(a, b, c);
+    mesh.triangles.emplace_back(a, c, d);
+  };
+  for (int i = 0; i < kSteps; ++i) {
+    for (int side = 0; side < 2; ++side) {  // the long walls
+      quad(vertex(i, side, 0), vertex(i + 1, side, 0), vertex(i + 1, side, 1), vertex(i, side, 1));
+    }
+    quad(vertex(i, 0, 0), vertex(i + 1, 0, 0), vertex(i + 1, 1, 0), vertex(i, 1, 0));  // floor
+  }
+  for (int i : {0, kSteps}) {  // the end walls
+    quad(vertex(i, 0, 0), vertex(i, 1, 0), vertex(i, 1, 1), vertex(i, 0, 1));
+  }
+  return mesh;
+}
+
+// A slot's opening is closed by triangles across it, from one side to the other: no new
+// vertex, no edge longer than the diagonal of a 2 x 2 mm cell (a fan from the centroid
+// reached 50 mm to the far ends), and the box's exact volume.
+TEST(MeshIoTest, ASlotIsClosedAcrossItsWidth) {
+  const TriangleMesh open = OpenSlot();
+  MeshReport report;
+  const TriangleMesh closed = CleanMesh(open, 1e-9, HolePolicy::kCap, &report);
+  EXPECT_EQ(report.boundary_edges, 102);
+  EXPECT_EQ(report.holes_capped, 1);
+  EXPECT_EQ(closed.vertices.size(), open.vertices.size());
+  MeshReport again;
+  CleanMesh(closed, 1e-9, HolePolicy::kError, &again);
+  EXPECT_TRUE(again.watertight());
+  EXPECT_EQ(again.inconsistent_edges, 0);
+  EXPECT_NEAR(closed.SignedVolume(), 0.1 * 0.002 * 0.01, 1e-12);
+  double longest = 0;
+  for (size_t t = open.triangles.size(); t < closed.triangles.size(); ++t) {
+    const Eigen::Vector3i& f = closed.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      longest = std::max(longest, (closed.vertices[f[k]] - closed.vertices[f[(k + 1) % 3]]).norm());
+    }
+  }
+  EXPECT_LE(longest, std::hypot(0.002, 0.002) + 1e-12);
 }
 
 TEST(MeshIoTest, BinaryStlObjAndPlyGiveTheSameBox) {

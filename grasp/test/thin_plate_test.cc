@@ -48,7 +48,7 @@ std::int64_t CountAcross(const SampleSet& set, const Plate& plate, double tolera
 // through its twin, so the share of draws that pinch the plate is its twin faces' area over
 // the whole surface: twice the smaller face (the larger may also face another plate), +-1%
 // (3 sd of 25 000 draws). Rays that start within reach of a rim the scan rounded, or that
-// meet the fans capping the part's slit, leave elsewhere: up to 30% fall short.
+// meet the closed slit, leave elsewhere: up to 30% fall short.
 void ExpectPlateFound(const ObjectModel& object, const SampleSet& set, const Plate& plate) {
   const double twins = 2 * std::min(FaceArea(object.mesh, plate, -1, plate.low),
                                     FaceArea(object.mesh, plate, 1, plate.high));

@@ -32,12 +32,12 @@ struct MeshReport {
   int boundary_edges{0};      // edges used by one triangle: the mesh is open
   int non_manifold_edges{0};  // edges used by more than two triangles
   int inconsistent_edges{0};  // edges two neighbours traverse the same way
-  int holes_capped{0};        // boundary loops closed by a fan (HolePolicy::kCap)
+  int holes_capped{0};        // boundary loops closed (HolePolicy::kCap)
   bool flipped_inside_out{false};
   bool watertight() const { return boundary_edges == 0 && non_manifold_edges == 0; }
 };
 
-/// Whether an open mesh is an error or has each boundary loop capped by a fan.
+/// Whether an open mesh is an error or has each boundary loop closed (by shortest edges).
 enum class HolePolicy { kError, kCap };
 
 }  // namespace ge
