@@ -80,9 +80,9 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
           {"contact_threshold_m", p.contact_threshold},
           {"jaws", "held by their guides: they slide, never turn"},
           {"convergence_check",
-           "the 1/240 s step was checked against 1/480 s on the table scene (grippers a and "
-           "c, 140 targets each): 130 and 133 of 140 verdicts the same, successes 99/100 and "
-           "105/109"},
+           "the 1/240 s step was checked against 1/480 s on the table scene (N = 500, grippers "
+           "a and c, 163 and 191 simulated targets): 161 of 163 and 188 of 191 verdicts the "
+           "same, successes 161/161 and 189/190"},
           {"wrench_model",
            "Ferrari-Canny epsilon (L1), up to 4 spread contact points per jaw patch (over the "
            "hold's last " +
