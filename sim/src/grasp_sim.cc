@@ -35,6 +35,7 @@ BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& part
   BodySpec spec;
   spec.mass = object.mass;
   spec.friction = object.friction;
+  spec.reach = object.torque_radius;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(object.mass_properties.inertia);
   Eigen::Matrix3d R = eig.eigenvectors();
   if (R.determinant() < 0) R.col(2) = -R.col(2);
@@ -49,16 +50,6 @@ BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& part
   return spec;
 }
 
-// The largest distance from a body's com to its surface: at an angular speed w, no point of
-// it moves faster than w times this.
-double Reach(const BodySpec& body) {
-  double r = 0;
-  for (const auto& hull : body.hulls_P) {
-    for (const Eigen::Vector3d& v : hull) r = std::max(r, v.norm());
-  }
-  return r;
-}
-
 // Lets the part and its neighbours come to rest where the task puts them, for at most
 // max_time, and starts every episode there: placed by hand, bodies sink into their margins
 // or tip as soon as they are simulated, and an episode would count that as the gripper's
@@ -70,8 +61,6 @@ std::string SettleScene(SimModel::Data* d) {
   internal::EpisodeWorld w(*d, shapes);
   std::vector<const BodySpec*> specs{&d->object};
   for (const BodySpec& n : d->neighbours) specs.push_back(&n);
-  std::vector<double> reach;
-  for (const BodySpec* b : specs) reach.push_back(Reach(*b));
   // At rest for 0.1 s: a cube that fell 5 mm still rocks by 1e-4 rad after rest_time.
   const int rest_steps = p.Steps(0.1);
   const int max_steps = p.Steps(p.max_time);
@@ -81,9 +70,9 @@ std::string SettleScene(SimModel::Data* d) {
     bool at_rest = true;
     for (size_t i = 0; i < specs.size(); ++i) {
       const btRigidBody& b = *w.free_bodies[i];
-      at_rest =
-          at_rest && b.getLinearVelocity().length() + b.getAngularVelocity().length() * reach[i] <
-                         p.rest_speed;
+      at_rest = at_rest &&
+                b.getLinearVelocity().length() + b.getAngularVelocity().length() * specs[i]->reach <
+                    p.rest_speed;
     }
     still = at_rest ? still + 1 : 0;
   }

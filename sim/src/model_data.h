@@ -18,6 +18,7 @@ struct BodySpec {
   double mass{0};
   Eigen::Vector3d inertia_P{Eigen::Vector3d::Zero()};
   double friction{0};
+  double reach{0};  // the largest com-to-surface distance (m): no point is faster than w times it
 };
 
 }  // namespace internal
