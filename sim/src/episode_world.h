@@ -60,8 +60,9 @@ struct EpisodeWorld {
   std::vector<Eigen::Isometry3d> X_WN0;  // the neighbours' principal frames at the start
   btRigidBody* base{nullptr};
   btRigidBody* jaws[2]{nullptr, nullptr};
-  std::vector<const btRigidBody*> free_bodies;  // the part, the jaws, the neighbours
-  double touch_distance{0};                     // m
+  // The part, the jaws (with the gripper only), then the neighbours, in that order.
+  std::vector<const btRigidBody*> free_bodies;
+  double touch_distance{0};  // m
 
  private:
   btRigidBody* Add(btCollisionShape* shape, const btTransform& X, double mass,
