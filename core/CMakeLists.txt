@@ -5,6 +5,7 @@ add_library(ge_core
   src/random.cc
   src/reference.cc
   src/parallel.cc
+  src/process_pool.cc
   src/content_cache.cc
   src/polygon.cc
   src/jaw_mesh.cc
@@ -30,6 +31,7 @@ ge_add_test(ge_core_test
   test/random_test.cc
   test/reference_test.cc
   test/parallel_test.cc
+  test/process_pool_test.cc
   test/content_cache_test.cc
   test/polygon_test.cc
   test/jaw_mesh_test.cc
