@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -59,6 +61,23 @@ inline int ExitCode(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+// How many processes whose command line holds `text` are left a second after their parent
+// ended: a worker process outliving its evaluation would still be simulating.
+inline int ProcessesLeft(const std::string& text) {
+  int left = 0;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    left = 0;
+    for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+      std::ifstream in(entry.path() / "cmdline");
+      const std::string cmdline{std::istreambuf_iterator<char>(in), {}};
+      left += cmdline.find(text) != std::string::npos;
+    }
+    if (left == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return left;
 }
 
 }  // namespace ge::testing

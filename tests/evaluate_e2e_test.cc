@@ -67,16 +67,21 @@ TEST(EvaluateExample, PrintsTheTableAndClumsyLosesToFlat) {
   }
 }
 
-TEST(EvaluateBelt, RotorCapSameForOneAndTwoThreads) {
+// One worker runs inline; two and four are forked processes, four more than this machine's
+// cores.
+TEST(EvaluateBelt, RotorCapSameForOneTwoAndFourWorkers) {
   testing::TempDir dir;
   const std::string args =
       "evaluate --task data/tasks/belt_rotorcap.yaml --gripper data/grippers/a_standard.yaml "
       "--samples 300 --out ";
-  std::string out1, out2;
-  ASSERT_EQ(RunCli(args + dir.Path("one") + " --threads 1", &out1), 0) << out1;
-  ASSERT_EQ(RunCli(args + dir.Path("two") + " --threads 2", &out2), 0) << out2;
-  EXPECT_EQ(ReadFile(dir.Path("one/metrics.csv")), ReadFile(dir.Path("two/metrics.csv")));
-  const nlohmann::json report = nlohmann::json::parse(ReadFile(dir.Path("one/report.json")));
+  for (const char* workers : {"1", "2", "4"}) {
+    std::string out;
+    ASSERT_EQ(RunCli(args + dir.Path(workers) + " --threads " + workers, &out), 0) << out;
+  }
+  EXPECT_EQ(ReadFile(dir.Path("1/metrics.csv")), ReadFile(dir.Path("2/metrics.csv")));
+  EXPECT_EQ(ReadFile(dir.Path("1/metrics.csv")), ReadFile(dir.Path("4/metrics.csv")));
+  EXPECT_EQ(ReadFile(dir.Path("1/runs.csv")), ReadFile(dir.Path("4/runs.csv")));
+  const nlohmann::json report = nlohmann::json::parse(ReadFile(dir.Path("1/report.json")));
   EXPECT_EQ(report["gripper"], "a_standard");
   EXPECT_GT(report["counts"]["episodes"].get<int>(), 0);
   EXPECT_EQ(report["counts"]["episodes"].get<int>(),

@@ -13,6 +13,7 @@ namespace ge {
 namespace {
 
 using testing::ExitCode;
+using testing::ProcessesLeft;
 using testing::ReadFile;
 using testing::RunTool;
 using testing::StartTool;
@@ -63,6 +64,7 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
       << "the study ended before it could be killed";
   kill(victim, SIGKILL);
   EXPECT_EQ(ExitCode(victim), -SIGKILL);
+  EXPECT_EQ(ProcessesLeft(resumed), 0) << "its worker processes outlived it";
   // Provably mid-study: fewer episodes committed than the whole study has.
   ASSERT_LT(StoredEpisodes(resumed + "/study.sqlite"),
             StoredEpisodes(dir.Path("whole/study.sqlite")))
@@ -101,6 +103,7 @@ TEST(StudyE2E, SigtermStopsWithinASecondAndSaysHowToResume) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
   EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(ProcessesLeft(dir.Path("out")), 0) << "its worker processes outlived it";
   EXPECT_NE(ReadFile(dir.Path("log")).find("to resume, run the same command again"),
             std::string::npos)
       << ReadFile(dir.Path("log"));

@@ -16,7 +16,8 @@ void RunOptions::AddTuning(CLI::App* cmd) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--samples", samples, "samples wanted (default: the task's sampling.n)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000}));
-  cmd->add_option("--threads", threads, "worker threads (default: all)")
+  cmd->add_option("--threads", threads,
+                  "workers: sampling threads, episode processes (default: all cores)")
       ->check(CLI::PositiveNumber);
 }
 

@@ -164,7 +164,8 @@ void AddStudyCommands(CLI::App* app) {
       "with reports and plots");
   cmd->add_option("study", study->study_file, "study file (YAML)")->required();
   cmd->add_option("--out", study->out, "output folder (holds study.sqlite)")->required();
-  cmd->add_option("--threads", study->threads, "worker threads (default: all)")
+  cmd->add_option("--threads", study->threads,
+                  "workers: sampling threads, episode processes (default: all cores)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--shard", study->shard, "run shard K of N of the evaluations (K/N)");
   cmd->add_flag("--quiet", study->quiet, "no progress display");

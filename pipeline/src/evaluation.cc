@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "episode_writer.h"
 #include "ge/core/error.h"
-#include "ge/core/parallel.h"
+#include "ge/core/process_pool.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/planning/approach_planner.h"
 #include "ge/sim/grasp_sim.h"
@@ -61,6 +63,13 @@ struct TargetCost {
   double plan_seconds{0};
   double sim_seconds{0};
   std::int64_t steps{0};
+};
+
+// What a worker sends back for one target: its cost, and its episode unless resumed.
+struct TargetResult {
+  TargetCost cost;
+  bool simulated{false};
+  EpisodeRecord episode;
 };
 
 // The constant part of simulating the targets of one evaluation.
@@ -172,22 +181,32 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
           : std::nullopt;
   const EpisodeRunner runner{task, options, model, planner ? &*planner : nullptr};
   // Every target is planned, resumed ones too (it is cheap and deterministic), so that the
-  // counts cover the whole evaluation.
+  // counts cover the whole evaluation. The episodes run in worker processes, each with its
+  // own workspace; the results come back here, into the one writer.
   std::vector<TargetCost> costs(n);
   internal::EpisodeWriter writer(store, run);
-  std::vector<std::unique_ptr<sim::SimWorkspace>> workspaces(std::max(1, options.threads));
-  ParallelFor(0, n, options.threads, [&](int worker, std::int64_t i) {
-    if ((options.stop && *options.stop) || writer.failed()) return;
+  std::unique_ptr<sim::SimWorkspace> workspace;
+  const std::function<TargetResult(std::int64_t)> compute = [&](std::int64_t i) {
+    TargetResult r;
     const planning::PlanResult plan = runner.Plan(targets[i]);
-    costs[i].plan = plan.status;
-    costs[i].plan_seconds = plan.seconds;
-    if (episodes[i]) return;
-    episodes[i] = Reachable(plan.status)
-                      ? runner.Simulate(targets[i], plan, &workspaces[worker], &costs[i])
-                      : runner.Unreachable(targets[i]);
-    writer.Add(*episodes[i]);
-    if (options.progress) ++options.progress->episodes_done;
-  });
+    r.cost.plan = plan.status;
+    r.cost.plan_seconds = plan.seconds;
+    if (episodes[i]) return r;
+    r.simulated = true;
+    r.episode = Reachable(plan.status) ? runner.Simulate(targets[i], plan, &workspace, &r.cost)
+                                       : runner.Unreachable(targets[i]);
+    return r;
+  };
+  const std::function<void(std::int64_t, const TargetResult&)> consume =
+      [&](std::int64_t i, const TargetResult& r) {
+        costs[i] = r.cost;
+        if (!r.simulated) return;
+        episodes[i] = r.episode;
+        writer.Add(r.episode);
+        if (options.progress) ++options.progress->episodes_done;
+      };
+  ForkedFor(0, n, options.threads, compute, consume,
+            [&] { return (options.stop && *options.stop) || writer.failed(); });
   writer.Finish();
 
   for (const TargetCost& cost : costs) e.simulated_steps += cost.steps;

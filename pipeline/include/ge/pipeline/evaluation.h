@@ -21,6 +21,8 @@ struct Progress {
 
 struct EvaluationOptions {
   std::uint64_t seed{0};
+  /// Workers: sampling runs on this many threads, episodes in this many processes forked
+  /// once the model is built (1: inline, in this process).
   int threads{1};
   /// Epsilon from the simulated contacts: <= 3 points per jaw patch with 6-edge cones.
   metrics::WrenchParams wrench{6};
@@ -62,9 +64,10 @@ struct Evaluation {
 /// Runs every stage; each is written to `store` (when not null) as soon as it is done, and
 /// each episode is committed as it ends. A run that already holds stages and episodes
 /// (an interrupted one) is resumed: its episodes are kept, not simulated again. Episodes
-/// run on options.threads threads, each with its own Bullet workspace; an episode depends
-/// only on its grasp and the scene, so the result does not depend on the thread count or
-/// on where a run was interrupted. Store failures throw std::runtime_error; a store written
+/// run in options.threads worker processes, each with its own Bullet workspace, and come
+/// back to this process's one store writer; an episode depends only on its grasp and the
+/// scene, so the result does not depend on the worker count or on where a run was
+/// interrupted. Store failures throw std::runtime_error; a store written
 /// with other settings throws InputError naming it.
 Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run);
