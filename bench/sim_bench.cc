@@ -3,6 +3,9 @@
 // same episode on the same part (a 40 x 40 x 60 mm, 1 kg box on a table, flat jaws, top
 // approach), with every check and verdict. Prints the ratio b / a. Then (c) the same
 // episode with the table as an occupancy map, flat and noisy, and its cost relative to (b).
+// Then (d) the reference scenes with a plain and a cutout jaw: episodes per second per core,
+// the costs per target of sampling, planning and epsilon, and an evaluation's speed-up from
+// 1 to 2 workers.
 //   build/bench/ge_bench_sim
 
 #include <btBulletDynamicsCommon.h>
@@ -14,7 +17,13 @@
 #include <string>
 #include <vector>
 
+#include "ge/core/content_cache.h"
+#include "ge/core/gripper_file.h"
 #include "ge/core/random.h"
+#include "ge/metrics/wrench_quality.h"
+#include "ge/pipeline/evaluation.h"
+#include "ge/pipeline/sampling.h"
+#include "ge/planning/approach_planner.h"
 #include "ge/sim/grasp_sim.h"
 
 namespace {
@@ -158,6 +167,63 @@ double EpisodesPerSecond(F episode, int n) {
   return n / std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// (d) One reference scene and jaw: the first `episodes` filtered targets of seed 1 planned,
+// simulated and scored one after the other on one core; then a whole evaluation of a
+// smaller N on 1 and on 2 workers.
+void ReferenceCell(const std::string& task_name, const std::string& gripper_name, int episodes) {
+  const std::string data = std::string(GE_SOURCE_DIR) + "/data/";
+  ge::TaskSpec task = ge::LoadTaskFile(data + "tasks/" + task_name + ".yaml");
+  const ge::GripperDesign gripper =
+      ge::LoadGripperFile(data + "grippers/" + gripper_name + ".yaml");
+  const std::string cache = ge::DefaultCacheDir();
+  const ge::pipeline::GraspDatabases db =
+      ge::pipeline::BuildGraspDatabases(task, gripper, 1, 1, nullptr, 0);
+  double sampling = 0;
+  for (const auto& [stage, seconds] : db.seconds) sampling += seconds;
+  const ge::sim::SimModel model(task, gripper, cache);
+  ge::sim::SimWorkspace ws(model);
+  const ge::planning::ApproachPlanner planner(task, gripper, task.planning);
+  double plan = 0, sim = 0, epsilon = 0;
+  int n = 0, scored = 0;
+  for (const ge::GraspRecord& target : db.filtered_targets) {
+    if (n == episodes) break;
+    auto start = std::chrono::steady_clock::now();
+    const ge::planning::PlanResult path = planner.Plan(target, 1);
+    plan += Seconds(start);
+    start = std::chrono::steady_clock::now();
+    const ge::sim::EpisodeOutcome out = ws.Run(target, path.path);
+    sim += Seconds(start);
+    ++n;
+    if (out.record.outcome != ge::Outcome::kSuccess) continue;
+    start = std::chrono::steady_clock::now();
+    ge::metrics::FerrariCannyEpsilon(out.contacts, task.object.mass_properties.com,
+                                     task.object.torque_radius, ge::metrics::WrenchParams{6});
+    epsilon += Seconds(start);
+    ++scored;
+  }
+  // Scaling: the same evaluation, N / 10 samples, on 1 and on 2 workers.
+  task.sampling.n = std::max<std::int64_t>(100, task.sampling.n / 10);
+  double workers_seconds[2] = {0, 0};
+  for (int workers = 1; workers <= 2; ++workers) {
+    ge::pipeline::EvaluationOptions options;
+    options.seed = 1;
+    options.threads = workers;
+    options.cache_dir = cache;
+    const auto start = std::chrono::steady_clock::now();
+    ge::pipeline::Evaluate(task, gripper, options, nullptr, 0);
+    workers_seconds[workers - 1] = Seconds(start);
+  }
+  const double targets = static_cast<double>(db.filtered_targets.size());
+  std::printf("%-16s %-12s %8.1f %9.2f %8.2f %8.2f %8.2f %7.2fx\n", task_name.c_str(),
+              gripper_name.c_str(), n / sim, 1e3 * sim / n, 1e3 * sampling / targets,
+              1e3 * plan / n, scored > 0 ? 1e3 * epsilon / scored : 0.0,
+              workers_seconds[0] / workers_seconds[1]);
+}
+
 }  // namespace
 
 int main() {
@@ -202,6 +268,15 @@ int main() {
                 std::string(ge::ToString(map.outcome)).c_str());
     std::printf("    %s, setup %.1f ms (plane %.1f ms); cost vs plane b/c: %.2f\n", map.map.c_str(),
                 map.setup_ms, plane.setup_ms, plane.rate / map.rate);
+  }
+  std::printf(
+      "\n(d) reference scenes, seed 1: episodes on one core; per target: sampling (the\n"
+      "    whole N's databases over its filtered targets), planning, epsilon (per\n"
+      "    success); 2 workers vs 1 on a whole evaluation of N / 10\n");
+  std::printf("%-16s %-12s %8s %9s %8s %8s %8s %8s\n", "scene", "jaw", "ep/s", "ms/ep", "sample",
+              "plan", "epsilon", "2 vs 1");
+  for (const char* scene : {"belt_rotorcap", "belt_dolt", "table_cylinders"}) {
+    for (const char* jaw : {"a_standard", "e_cutout"}) ReferenceCell(scene, jaw, 60);
   }
   return 0;
 }
