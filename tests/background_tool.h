@@ -35,7 +35,7 @@ inline pid_t StartTool(const std::string& args, const std::string& log) {
 inline std::int64_t StoredEpisodes(const std::string& path) {
   if (!std::filesystem::exists(path)) return 0;
   try {
-    auto db = store::Store::Open(path);
+    auto db = store::Store::Open(path, store::Store::Access::kReadOnly);
     std::int64_t n = 0;
     for (const store::RunRecord& r : db->Runs()) {
       n += static_cast<std::int64_t>(db->ReadEpisodes(r.id).size());

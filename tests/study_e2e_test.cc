@@ -2,10 +2,12 @@
 // task x 2 seeds, small N): run whole, as 2 shards merged, and killed then resumed.
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 
 #include "background_tool.h"
 #include "gtest/gtest.h"
+#include "read_only_files.h"
 #include "temp_files.h"
 #include "tool_runner.h"
 
@@ -51,9 +53,19 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
   ASSERT_EQ(ExitCode(second), 0) << ReadFile(dir.Path("s2.log"));
   EXPECT_NE(ReadFile(dir.Path("s1.log")).find("2 of 4 evaluations in the store"),
             std::string::npos);
-  const testing::RunResult merged =
-      RunTool("merge " + dir.Path("s1") + " " + dir.Path("s2") + " --out " + dir.Path("merged"));
+  // Merged from read-only shards (as from another user's folders), which stay as they were.
+  const std::string shard_bytes = ReadFile(dir.Path("s1/study.sqlite"));
+  testing::RunResult merged;
+  {
+    const testing::ReadOnlyFiles frozen(
+        {dir.Path("s1/study.sqlite"), dir.Path("s1"), dir.Path("s2/study.sqlite"), dir.Path("s2")});
+    if (!frozen.ok()) std::printf("(the shards stay writable: this user ignores file modes)\n");
+    merged =
+        RunTool("merge " + dir.Path("s1") + " " + dir.Path("s2") + " --out " + dir.Path("merged"));
+  }
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(ReadFile(dir.Path("s1/study.sqlite")), shard_bytes);
+  EXPECT_FALSE(fs::exists(dir.Path("s1/study.sqlite-shm")));
   EXPECT_EQ(ReadFile(dir.Path("merged/metrics.csv")), metrics);
   EXPECT_EQ(ReadFile(dir.Path("merged/runs.csv")), ReadFile(dir.Path("whole/runs.csv")));
 

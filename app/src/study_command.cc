@@ -114,8 +114,8 @@ void RunMerge(const MergeOptions& options) {
   std::vector<std::pair<std::string, store::RunRecord>> runs;  // (store path, run)
   for (const std::string& input : options.inputs) {
     const std::string path = StorePath(input);
-    if (!fs::is_regular_file(path)) ThrowInputError({path}, "no such store");
-    const std::unique_ptr<store::Store> shard = store::Store::Open(path);
+    const std::unique_ptr<store::Store> shard =
+        store::Store::Open(path, store::Store::Access::kReadOnly);
     const std::optional<std::string> held = shard->Meta("study");
     if (!held) ThrowInputError({path}, "holds no study");
     if (identity && *held != *identity) {
@@ -183,9 +183,8 @@ void AddStudyCommands(CLI::App* app) {
       "report", "Regenerate a study folder's reports and plots from its store alone");
   report_cmd->add_option("dir", *report_dir, "study output folder")->required();
   report_cmd->callback([report_dir] {
-    const std::string path = StorePath(*report_dir);
-    if (!fs::is_regular_file(path)) ThrowInputError({path}, "no such store");
-    Report(*store::Store::Open(path), *report_dir);
+    Report(*store::Store::Open(StorePath(*report_dir), store::Store::Access::kReadOnly),
+           *report_dir);
   });
 }
 

@@ -1,9 +1,12 @@
 #include "ge/store/store.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -230,7 +233,9 @@ class Store::Impl {
   Impl(std::string path, std::unique_ptr<sqlite3, ConnectionCloser> db)
       : path_(std::move(path)), db_(std::move(db)) {}
 
-  void Initialize();
+  // Read-only: nothing is written in or beside the file, and an empty one is no store.
+  void Initialize(bool read_only);
+  void PrepareStatements();
 
   const std::string& path() const { return path_; }
 
@@ -322,10 +327,18 @@ StatementPtr Store::Impl::Prepare(const std::string& sql) const {
   return StatementPtr(raw);
 }
 
-void Store::Impl::Initialize() {
-  if (sqlite3_db_readonly(db_.get(), "main") == 1) ThrowInputError({path_}, "store is read-only");
+void Store::Impl::Initialize(bool read_only) {
+  if (!read_only && sqlite3_db_readonly(db_.get(), "main") == 1) {
+    ThrowInputError({path_}, "store is read-only");
+  }
   Check(sqlite3_busy_timeout(db_.get(), kBusyTimeoutMs), "setting the busy timeout");
   const Layout layout = Inspect();
+  if (read_only) {
+    if (layout == Layout::kEmpty) ThrowInputError({path_}, "empty file: not a gripper-eval store");
+    Exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
+    PrepareStatements();
+    return;
+  }
 
   // WAL: readers never block the writer, and a killed writer's uncommitted frames are
   // discarded on the next open. The mode is stored in the file.
@@ -354,7 +367,10 @@ void Store::Impl::Initialize() {
     if (Inspect() == Layout::kEmpty) Exec(SchemaSql(), doing);
     Exec("COMMIT", doing);
   }
+  PrepareStatements();
+}
 
+void Store::Impl::PrepareStatements() {
   insert_run_ = Prepare(
       "INSERT INTO runs (kind, task_file, gripper_file, seed, settings_json) "
       "VALUES (?, ?, ?, ?, ?)");
@@ -419,10 +435,54 @@ void Store::Impl::WriteStage(std::int64_t run, std::string_view name, std::size_
 Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Store::~Store() = default;
 
-std::unique_ptr<Store> Store::Open(const std::string& path) {
+namespace {
+
+// `path` as an SQLite URI (RFC 3986 percent-encoding) with the given mode: so that no file
+// name is taken for a URI of its own, and so that a store ATTACHed for reading is opened
+// read-only.
+std::string FileUri(const std::string& path, const char* mode) {
+  static const char* const kHex = "0123456789ABCDEF";
+  std::string uri = "file:";
+  for (const unsigned char c : std::filesystem::absolute(path).string()) {
+    if (std::isalnum(c) || std::strchr("/-._~", c) != nullptr) {
+      uri += static_cast<char>(c);
+    } else {
+      uri += '%';
+      uri += kHex[c >> 4];
+      uri += kHex[c & 15];
+    }
+  }
+  return uri + "?mode=" + mode;
+}
+
+// The URI that opens `path` read-only. Without a write-ahead log beside it the file holds the
+// whole store, and it is opened immutable: SQLite then needs no -shm file, which it could not
+// create in a read-only folder. With one (its writer was killed, or still runs), the log is
+// read as usual, which needs the folder writable.
+std::string ReadOnlyUri(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) ThrowInputError({path}, "no such store");
+  const std::string wal = path + "-wal";
+  if (!std::filesystem::exists(wal)) return FileUri(path, "ro") + "&immutable=1";
+  const std::string folder = std::filesystem::absolute(path).parent_path().string();
+  if (access(folder.c_str(), W_OK) != 0) {
+    ThrowInputError({path}, "its write-ahead log " + wal +
+                                " (left by a run that was stopped) can only be read in a "
+                                "writable folder: resume that run, or copy the store and its "
+                                "log somewhere writable");
+  }
+  return FileUri(path, "ro");
+}
+
+}  // namespace
+
+std::unique_ptr<Store> Store::Open(const std::string& path, Access access) {
+  const bool read_only = access == Access::kReadOnly;
   sqlite3* raw = nullptr;
-  const int rc =
-      sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  const int rc = sqlite3_open_v2(
+      (read_only ? ReadOnlyUri(path) : FileUri(path, "rwc")).c_str(), &raw,
+      (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
+          SQLITE_OPEN_URI,
+      nullptr);
   // Owned even on failure: SQLite requires closing a handle that failed to open.
   std::unique_ptr<sqlite3, ConnectionCloser> db(raw);
   if (rc != SQLITE_OK) {
@@ -430,7 +490,7 @@ std::unique_ptr<Store> Store::Open(const std::string& path) {
                                 (raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
   }
   auto impl = std::make_unique<Impl>(path, std::move(db));
-  impl->Initialize();
+  impl->Initialize(read_only);
   return std::unique_ptr<Store>(new Store(std::move(impl)));
 }
 
@@ -631,9 +691,7 @@ std::optional<std::string> Store::Meta(std::string_view key) const {
 
 std::int64_t Store::CopyRun(const std::string& source_path, std::int64_t source_run) {
   // Opening it first checks that it is a store of this schema version.
-  if (!std::filesystem::is_regular_file(source_path))
-    ThrowInputError({source_path}, "no such store");
-  Open(source_path);
+  Open(source_path, Access::kReadOnly);
   const std::string doing = "copying run " + std::to_string(source_run) + " of " + source_path;
   {
     sqlite3_stmt* raw = nullptr;
@@ -641,7 +699,7 @@ std::int64_t Store::CopyRun(const std::string& source_path, std::int64_t source_
         sqlite3_prepare_v2(impl_->db_.get(), "ATTACH DATABASE ? AS source", -1, &raw, nullptr),
         doing);
     const StatementPtr attach(raw);
-    impl_->Bind(attach.get(), 1, std::string_view(source_path), doing);
+    impl_->Bind(attach.get(), 1, std::string_view(ReadOnlyUri(source_path)), doing);
     impl_->Step(attach.get(), doing);
   }
   struct Detach {

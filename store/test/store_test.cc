@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "ge/core/error.h"
+#include "read_only_files.h"
 
 namespace ge::store {
 namespace {
@@ -99,7 +100,10 @@ class StoreTest : public ::testing::Test {
     dir_ = dir;
     path_ = (dir_ / "study.sqlite").string();
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  void TearDown() override {
+    std::filesystem::remove_all(dir_);
+    std::filesystem::remove_all(dir_.string() + "_copy");
+  }
 
   std::filesystem::path dir_;
   std::string path_;
@@ -370,6 +374,53 @@ TEST_F(StoreTest, CopiesACompleteRunBitForBit) {
   EXPECT_THAT([&] { store->CopyRun(missing, 1); },
               ThrowsMessage<InputError>(HasSubstr(missing + ": no such store")));
   EXPECT_FALSE(std::filesystem::exists(missing));
+}
+
+// A shard on read-only media, or another user's: read, copied from, and left as it was, with
+// nothing created beside it (no -wal or -shm file).
+TEST_F(StoreTest, AReadOnlyStoreIsReadAndCopiedFromAndLeftAlone) {
+  std::int64_t source_run = 0;
+  {
+    auto source = Store::Open(path_);
+    source_run = source->BeginRun(kRun);
+    source->WriteGraspStage(source_run, "samples", MakeGrasps(5, 3), 0.5);
+    source->AppendEpisodes(source_run, {{1, Outcome::kSuccess, FailureReason::kNone, 0.25, 0, 0}});
+    source->FinishEpisodes(source_run, 1.0);
+    source->FinishRun(source_run);
+  }
+  const std::string bytes = ReadBytes(path_);
+  const auto listing = [&] {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir_)) names.push_back(e.path());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  const std::vector<std::string> files = listing();
+  const std::string copy_dir = dir_.string() + "_copy";
+  std::filesystem::create_directory(copy_dir);
+  {
+    const testing::ReadOnlyFiles frozen({path_, dir_.string()});
+    if (!frozen.ok()) GTEST_SKIP() << "cannot make a file read-only for this user here";
+    EXPECT_THAT([&] { Store::Open(path_); },
+                ThrowsMessage<InputError>(HasSubstr(path_ + ": store is read-only")));
+    auto store = Store::Open(path_, Store::Access::kReadOnly);
+    ASSERT_EQ(store->Runs().size(), 1u);
+    EXPECT_EQ(store->ReadEpisodes(source_run)[0].epsilon, 0.25);
+    EXPECT_THROW(store->BeginRun(kRun), std::runtime_error);
+    auto copy = Store::Open(copy_dir + "/study.sqlite");
+    const std::int64_t run = copy->CopyRun(path_, source_run);
+    EXPECT_EQ(copy->ReadGrasps(run, "samples").size(), 5u);
+  }
+  EXPECT_EQ(ReadBytes(path_), bytes);
+  EXPECT_EQ(listing(), files);
+  const std::string empty = (dir_ / "empty.sqlite").string();
+  std::ofstream{empty};
+  EXPECT_THAT(
+      [&] { Store::Open(empty, Store::Access::kReadOnly); },
+      ThrowsMessage<InputError>(HasSubstr(empty + ": empty file: not a gripper-eval store")));
+  const std::string missing = (dir_ / "missing.sqlite").string();
+  EXPECT_THAT([&] { Store::Open(missing, Store::Access::kReadOnly); },
+              ThrowsMessage<InputError>(HasSubstr(missing + ": no such store")));
 }
 
 TEST_F(StoreTest, SqliteErrorsNameTheFile) {

@@ -77,10 +77,15 @@ inline const StageInfo* FindStage(const std::vector<StageInfo>& stages, std::str
 /// may share one file; writers queue behind each other for up to a minute.
 class Store {
  public:
+  enum class Access { kReadWrite, kReadOnly };
   /// Opens `path`, creating the file and schema when missing or empty. Throws InputError
   /// naming `path` when it is not SQLite, is another application's database, or has a
-  /// schema version this build does not read; such a file is left untouched.
-  static std::unique_ptr<Store> Open(const std::string& path);
+  /// schema version this build does not read; such a file is left untouched. Read-only, the
+  /// file must exist and be a store, and nothing is written in or beside it (a store on
+  /// read-only media, or another user's, can be read); writing through it throws. A store
+  /// whose write-ahead log is still beside it (its writer was stopped) needs the folder
+  /// writable for that, and throws InputError saying so where it is not.
+  static std::unique_ptr<Store> Open(const std::string& path, Access access = Access::kReadWrite);
 
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
@@ -121,8 +126,9 @@ class Store {
   std::optional<std::string> Meta(std::string_view key) const;
 
   /// Copies complete run `source_run` of the store file `source_path`, with its stages,
-  /// grasps and episodes bit for bit, in one transaction; returns its id here. Throws
-  /// InputError when that file is not a store or the run is missing or not complete.
+  /// grasps and episodes bit for bit, in one transaction; returns its id here. The source
+  /// is only read (Access::kReadOnly). Throws InputError when that file is not a store or
+  /// the run is missing or not complete.
   std::int64_t CopyRun(const std::string& source_path, std::int64_t source_run);
 
  private:
