@@ -414,7 +414,7 @@ TEST_F(StoreTest, AReadOnlyStoreIsReadAndCopiedFromAndLeftAlone) {
   EXPECT_EQ(ReadBytes(path_), bytes);
   EXPECT_EQ(listing(), files);
   const std::string empty = (dir_ / "empty.sqlite").string();
-  std::ofstream{empty};
+  { std::ofstream file(empty); }
   EXPECT_THAT(
       [&] { Store::Open(empty, Store::Access::kReadOnly); },
       ThrowsMessage<InputError>(HasSubstr(empty + ": empty file: not a gripper-eval store")));
