@@ -99,42 +99,6 @@ struct Worker {
   std::string pending;
 };
 
-// Owns the workers: whatever way the parent leaves, no child is left running or unreaped.
-class Workers {
- public:
-  Workers() = default;
-  Workers(const Workers&) = delete;
-  Workers& operator=(const Workers&) = delete;
-  ~Workers() {
-    for (Worker& w : list) {
-      if (w.fd >= 0) close(w.fd);
-      if (w.pid > 0) {
-        kill(w.pid, SIGKILL);
-        waitpid(w.pid, nullptr, 0);
-      }
-    }
-  }
-  std::vector<Worker> list;
-};
-
-// The shared state, in an anonymous shared mapping that the children inherit.
-class SharedMapping {
- public:
-  SharedMapping() {
-    void* p = mmap(nullptr, sizeof(SharedState), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS,
-                   -1, 0);
-    if (p == MAP_FAILED) throw std::runtime_error("cannot map the workers' shared state");
-    state_ = new (p) SharedState{};
-  }
-  SharedMapping(const SharedMapping&) = delete;
-  SharedMapping& operator=(const SharedMapping&) = delete;
-  ~SharedMapping() { munmap(state_, sizeof(SharedState)); }
-  SharedState* get() const { return state_; }
-
- private:
-  SharedState* state_;
-};
-
 // Consumes the whole frames at the front of w's bytes; returns an error frame's message.
 void ConsumeFrames(Worker* w, std::size_t result_size,
                    const std::function<void(std::int64_t, const void*)>& consume,
@@ -156,6 +120,116 @@ void ConsumeFrames(Worker* w, std::size_t result_size,
   }
   w->pending.erase(0, at);
 }
+
+// Owns the workers: whatever way the parent leaves, no child is left running or unreaped.
+class Workers {
+ public:
+  Workers() = default;
+  Workers(const Workers&) = delete;
+  Workers& operator=(const Workers&) = delete;
+  ~Workers() {
+    for (Worker& w : list_) {
+      if (w.fd >= 0) close(w.fd);
+      if (w.pid > 0) {
+        kill(w.pid, SIGKILL);
+        waitpid(w.pid, nullptr, 0);
+      }
+    }
+  }
+
+  // Forks one more worker on the shared counter.
+  void Start(SharedState* shared, std::int64_t end, std::size_t result_size,
+             const std::function<void(std::int64_t, void*)>& compute) {
+    const pid_t parent = getpid();
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot open a worker's pipe");
+    const pid_t pid = fork();
+    if (pid < 0) {
+      close(fds[0]);
+      close(fds[1]);
+      throw std::runtime_error("cannot start a worker process");
+    }
+    if (pid == 0) {
+      close(fds[0]);
+      RunChild(shared, end, result_size, fds[1], parent, compute);
+    }
+    close(fds[1]);  // so that the pipe ends when the child does
+    list_.push_back({pid, fds[0], {}});
+  }
+
+  // Consumes the workers' results until every pipe has ended, raising the shared stop flag
+  // once `stop` says so; returns the first error a worker sent.
+  std::optional<std::pair<std::int64_t, std::string>> Drain(
+      SharedState* shared, std::size_t result_size,
+      const std::function<void(std::int64_t, const void*)>& consume,
+      const std::function<bool()>& stop) {
+    std::optional<std::pair<std::int64_t, std::string>> error;
+    std::vector<pollfd> polled;
+    for (;;) {
+      polled.clear();
+      for (const Worker& w : list_) {
+        if (w.fd >= 0) polled.push_back({w.fd, POLLIN, 0});
+      }
+      if (polled.empty()) return error;
+      if (stop()) shared->stop = true;
+      if (poll(polled.data(), polled.size(), kPollMs) < 0 && errno != EINTR) {
+        throw std::runtime_error("cannot wait for the workers");
+      }
+      for (Worker& w : list_) {
+        const auto it = std::find_if(polled.begin(), polled.end(),
+                                     [&](const pollfd& p) { return p.fd == w.fd; });
+        if (w.fd < 0 || it == polled.end() || it->revents == 0) continue;
+        char buffer[1 << 16];
+        const ssize_t got = read(w.fd, buffer, sizeof buffer);
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0) {
+          close(w.fd);
+          w.fd = -1;
+          continue;
+        }
+        w.pending.append(buffer, static_cast<std::size_t>(got));
+        ConsumeFrames(&w, result_size, consume, &error);
+      }
+    }
+  }
+
+  // Waits for every worker to end; says how the first one that failed ended, or "".
+  std::string Reap() {
+    std::string died;
+    for (Worker& w : list_) {
+      int status = 0;
+      waitpid(w.pid, &status, 0);
+      w.pid = -1;
+      if (died.empty() && WIFSIGNALED(status)) {
+        died = "a worker process died of signal " + std::to_string(WTERMSIG(status));
+      } else if (died.empty() && WEXITSTATUS(status) != 0) {
+        died = "a worker process could not send its results";
+      }
+    }
+    return died;
+  }
+
+ private:
+  std::vector<Worker> list_;
+};
+
+// The shared state, in an anonymous shared mapping that the children inherit.
+class SharedMapping {
+ public:
+  SharedMapping() {
+    void* p = mmap(nullptr, sizeof(SharedState), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS,
+                   -1, 0);
+    if (p == MAP_FAILED) throw std::runtime_error("cannot map the workers' shared state");
+    state_ = new (p) SharedState{};
+  }
+  SharedMapping(const SharedMapping&) = delete;
+  SharedMapping& operator=(const SharedMapping&) = delete;
+  ~SharedMapping() { munmap(state_, sizeof(SharedState)); }
+  SharedState* get() const { return state_; }
+
+ private:
+  SharedState* state_;
+};
 
 }  // namespace
 
@@ -180,64 +254,10 @@ void ForkedFor(std::int64_t begin, std::int64_t end, int workers, std::size_t re
   shared->next = begin;
   shared->stop = stop();
   Workers children;
-  const pid_t parent = getpid();
-  for (int k = 0; k < count; ++k) {
-    int fds[2];
-    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot open a worker's pipe");
-    const pid_t pid = fork();
-    if (pid < 0) {
-      close(fds[0]);
-      close(fds[1]);
-      throw std::runtime_error("cannot start a worker process");
-    }
-    if (pid == 0) {
-      close(fds[0]);
-      RunChild(shared, end, result_size, fds[1], parent, compute);
-    }
-    close(fds[1]);  // so that the pipe ends when the child does
-    children.list.push_back({pid, fds[0], {}});
-  }
-
-  std::optional<std::pair<std::int64_t, std::string>> error;
-  std::vector<pollfd> polled;
-  for (;;) {
-    polled.clear();
-    for (const Worker& w : children.list) {
-      if (w.fd >= 0) polled.push_back({w.fd, POLLIN, 0});
-    }
-    if (polled.empty()) break;
-    if (stop()) shared->stop = true;
-    if (poll(polled.data(), polled.size(), kPollMs) < 0 && errno != EINTR) {
-      throw std::runtime_error("cannot wait for the workers");
-    }
-    for (Worker& w : children.list) {
-      const auto it =
-          std::find_if(polled.begin(), polled.end(), [&](const pollfd& p) { return p.fd == w.fd; });
-      if (w.fd < 0 || it == polled.end() || it->revents == 0) continue;
-      char buffer[1 << 16];
-      const ssize_t got = read(w.fd, buffer, sizeof buffer);
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) {
-        close(w.fd);
-        w.fd = -1;
-        continue;
-      }
-      w.pending.append(buffer, static_cast<std::size_t>(got));
-      ConsumeFrames(&w, result_size, consume, &error);
-    }
-  }
-
-  std::string died;
-  for (Worker& w : children.list) {
-    int status = 0;
-    waitpid(w.pid, &status, 0);
-    w.pid = -1;
-    if (died.empty() && WIFSIGNALED(status)) {
-      died = "a worker process died of signal " + std::to_string(WTERMSIG(status));
-    } else if (died.empty() && WEXITSTATUS(status) != 0) {
-      died = "a worker process could not send its results";
-    }
-  }
+  for (int k = 0; k < count; ++k) children.Start(shared, end, result_size, compute);
+  const std::optional<std::pair<std::int64_t, std::string>> error =
+      children.Drain(shared, result_size, consume, stop);
+  const std::string died = children.Reap();
   if (error && error->first == kInputErrorFrame) throw InputError(error->second);
   if (error) throw std::runtime_error(error->second);
   if (!died.empty()) throw std::runtime_error(died);

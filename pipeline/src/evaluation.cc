@@ -117,6 +117,43 @@ struct EpisodeRunner {
   }
 };
 
+// Plans every target, resumed ones too (it is cheap and deterministic, and the counts then
+// cover the whole evaluation), and simulates the others into `episodes`, each committed as it
+// ends. The episodes run in worker processes, each with its own workspace; the results come
+// back here, into the one writer. Returns each target's cost.
+std::vector<TargetCost> RunTargets(const EpisodeRunner& runner,
+                                   const std::vector<GraspRecord>& targets,
+                                   const EvaluationOptions& options, store::Store* store,
+                                   std::int64_t run,
+                                   std::vector<std::optional<EpisodeRecord>>* episodes) {
+  std::vector<TargetCost> costs(targets.size());
+  internal::EpisodeWriter writer(store, run);
+  std::unique_ptr<sim::SimWorkspace> workspace;
+  const std::function<TargetResult(std::int64_t)> compute = [&](std::int64_t i) {
+    TargetResult r;
+    const planning::PlanResult plan = runner.Plan(targets[i]);
+    r.cost.plan = plan.status;
+    r.cost.plan_seconds = plan.seconds;
+    if ((*episodes)[i]) return r;
+    r.simulated = true;
+    r.episode = Reachable(plan.status) ? runner.Simulate(targets[i], plan, &workspace, &r.cost)
+                                       : runner.Unreachable(targets[i]);
+    return r;
+  };
+  const std::function<void(std::int64_t, const TargetResult&)> consume =
+      [&](std::int64_t i, const TargetResult& r) {
+        costs[i] = r.cost;
+        if (!r.simulated) return;
+        (*episodes)[i] = r.episode;
+        writer.Add(r.episode);
+        if (options.progress) ++options.progress->episodes_done;
+      };
+  ForkedFor(0, static_cast<std::int64_t>(targets.size()), options.threads, compute, consume,
+            [&] { return (options.stop && *options.stop) || writer.failed(); });
+  writer.Finish();
+  return costs;
+}
+
 // The held targets (success or interference) left by the coverage filter: C's numerator.
 std::vector<GraspRecord> Covered(const std::vector<GraspRecord>& targets,
                                  const std::vector<std::optional<EpisodeRecord>>& episodes,
@@ -180,35 +217,7 @@ Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
           ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, task.planning)
           : std::nullopt;
   const EpisodeRunner runner{task, options, model, planner ? &*planner : nullptr};
-  // Every target is planned, resumed ones too (it is cheap and deterministic), so that the
-  // counts cover the whole evaluation. The episodes run in worker processes, each with its
-  // own workspace; the results come back here, into the one writer.
-  std::vector<TargetCost> costs(n);
-  internal::EpisodeWriter writer(store, run);
-  std::unique_ptr<sim::SimWorkspace> workspace;
-  const std::function<TargetResult(std::int64_t)> compute = [&](std::int64_t i) {
-    TargetResult r;
-    const planning::PlanResult plan = runner.Plan(targets[i]);
-    r.cost.plan = plan.status;
-    r.cost.plan_seconds = plan.seconds;
-    if (episodes[i]) return r;
-    r.simulated = true;
-    r.episode = Reachable(plan.status) ? runner.Simulate(targets[i], plan, &workspace, &r.cost)
-                                       : runner.Unreachable(targets[i]);
-    return r;
-  };
-  const std::function<void(std::int64_t, const TargetResult&)> consume =
-      [&](std::int64_t i, const TargetResult& r) {
-        costs[i] = r.cost;
-        if (!r.simulated) return;
-        episodes[i] = r.episode;
-        writer.Add(r.episode);
-        if (options.progress) ++options.progress->episodes_done;
-      };
-  ForkedFor(0, n, options.threads, compute, consume,
-            [&] { return (options.stop && *options.stop) || writer.failed(); });
-  writer.Finish();
-
+  const std::vector<TargetCost> costs = RunTargets(runner, targets, options, store, run, &episodes);
   for (const TargetCost& cost : costs) e.simulated_steps += cost.steps;
   e.approach = SummarizeApproaches(costs);
   for (const auto& episode : episodes) {
