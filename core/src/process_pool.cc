@@ -99,7 +99,8 @@ struct Worker {
   std::string pending;
 };
 
-// Consumes the whole frames at the front of w's bytes; returns an error frame's message.
+// Consumes the whole frames at the front of w's bytes; the first error frame's kind and
+// message go to *error.
 void ConsumeFrames(Worker* w, std::size_t result_size,
                    const std::function<void(std::int64_t, const void*)>& consume,
                    std::optional<std::pair<std::int64_t, std::string>>* error) {
