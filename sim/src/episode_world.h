@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bullet_shapes.h"
+#include "hull_contact.h"
 #include "model_data.h"
 
 namespace ge::sim::internal {
@@ -46,6 +47,8 @@ struct EpisodeWorld {
   std::string Name(const btCollisionObject* o) const;
 
   btDefaultCollisionConfiguration config;
+  HullContactCreateFunc hull_contacts{config.getCollisionAlgorithmCreateFunc(
+      CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;

@@ -1,0 +1,288 @@
+#include "hull_contact.h"
+
+#include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+#include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
+#include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
+
+#include <cfloat>
+#include <utility>
+#include <vector>
+
+namespace ge::sim::internal {
+namespace {
+
+// A hull's vertices in the world, as three coordinate arrays, moved there on first use. The
+// arrays are the thread's, reused from call to call.
+class WorldVertices {
+ public:
+  WorldVertices(const btConvexPolyhedron& hull, const btTransform& X_W, std::vector<btScalar>* xyz)
+      : hull_(hull), X_W_(X_W), xyz_(*xyz) {}
+
+  // The least and the greatest projection of a vertex on `dir`, each with the first vertex
+  // that has it: btConvexPolyhedron::project's answer, from the same products.
+  void Project(const btVector3& dir, btScalar* lo, btScalar* hi, btVector3* at_lo,
+               btVector3* at_hi) {
+    const int n = hull_.m_vertices.size();
+    if (!moved_) Move(n);
+    const btScalar* x = xyz_.data();
+    const btScalar* y = x + n;
+    const btScalar* z = y + n;
+    *lo = FLT_MAX;
+    *hi = -FLT_MAX;
+    int i_lo = 0;
+    int i_hi = 0;
+    for (int i = 0; i < n; ++i) {
+      const btScalar d = x[i] * dir.x() + y[i] * dir.y() + z[i] * dir.z();
+      if (d < *lo) {
+        *lo = d;
+        i_lo = i;
+      }
+      if (d > *hi) {
+        *hi = d;
+        i_hi = i;
+      }
+    }
+    at_lo->setValue(x[i_lo], y[i_lo], z[i_lo]);
+    at_hi->setValue(x[i_hi], y[i_hi], z[i_hi]);
+  }
+
+ private:
+  void Move(int n) {
+    xyz_.resize(3 * static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const btVector3 p = X_W_ * hull_.m_vertices[i];
+      xyz_[i] = p.x();
+      xyz_[n + i] = p.y();
+      xyz_[2 * n + i] = p.z();
+    }
+    moved_ = true;
+  }
+
+  const btConvexPolyhedron& hull_;
+  const btTransform& X_W_;
+  std::vector<btScalar>& xyz_;
+  bool moved_{false};
+};
+
+// The overlap of the two hulls along `axis` and its witness points, or false when the axis
+// separates them.
+bool Overlap(WorldVertices* a, WorldVertices* b, const btVector3& axis, btScalar* depth,
+             btVector3* witness_a, btVector3* witness_b) {
+  btScalar lo_a, hi_a, lo_b, hi_b;
+  btVector3 at_lo_a, at_hi_a, at_lo_b, at_hi_b;
+  a->Project(axis, &lo_a, &hi_a, &at_lo_a, &at_hi_a);
+  b->Project(axis, &lo_b, &hi_b, &at_lo_b, &at_hi_b);
+  if (hi_a < lo_b || hi_b < lo_a) return false;
+  const btScalar d0 = hi_a - lo_b;
+  const btScalar d1 = hi_b - lo_a;
+  if (d0 < d1) {
+    *depth = d0;
+    *witness_a = at_hi_a;
+    *witness_b = at_lo_b;
+  } else {
+    *depth = d1;
+    *witness_a = at_lo_a;
+    *witness_b = at_hi_b;
+  }
+  return true;
+}
+
+// R^T v, summed as Bullet sums it.
+btVector3 ToLocal(const btMatrix3x3& R, const btVector3& v) {
+  return {R[0].x() * v.x() + R[1].x() * v.y() + R[2].x() * v.z(),
+          R[0].y() * v.x() + R[1].y() * v.y() + R[2].y() * v.z(),
+          R[0].z() * v.x() + R[1].z() * v.y() + R[2].z() * v.z()};
+}
+
+// A hull's inner radius along a local axis: the support of its inscribed box, at least its
+// inscribed sphere.
+btScalar InnerRadius(const btConvexPolyhedron& hull, const btVector3& axis_local) {
+  const btVector3& e = hull.m_extents;
+  const btScalar r = (axis_local.x() < 0 ? -e.x() : e.x()) * axis_local.x() +
+                     (axis_local.y() < 0 ? -e.y() : e.y()) * axis_local.y() +
+                     (axis_local.z() < 0 ? -e.z() : e.z()) * axis_local.z();
+  return r > hull.m_radius ? r : hull.m_radius;
+}
+
+// Bullet's cheap skip: an axis whose overlap of the hulls' inner shapes already exceeds the
+// least overlap found cannot be the axis of least overlap.
+bool MayBeatLeast(const btTransform& X_WA, const btTransform& X_WB, const btVector3& delta,
+                  const btVector3& axis, const btConvexPolyhedron& a, const btConvexPolyhedron& b,
+                  btScalar least) {
+  const btScalar dp = delta.dot(axis);
+  const btScalar radii = InnerRadius(b, ToLocal(X_WB.getBasis(), axis)) +
+                         InnerRadius(a, ToLocal(X_WA.getBasis(), axis));
+  const btScalar d0 = radii + dp;
+  const btScalar d1 = radii - dp;
+  return !((d0 < d1 ? d0 : d1) > least);
+}
+
+bool NearlyZero(const btVector3& v) {
+  return !(btFabs(v.x()) > 1e-6 || btFabs(v.y()) > 1e-6 || btFabs(v.z()) > 1e-6);
+}
+
+// The contact between the two edges' lines through the witness points, along their common
+// normal turned to point from B to A (Bullet's edge-edge contact, with its clamps to 1e30).
+void AddEdgeContact(const btVector3& witness_a, const btVector3& witness_b, const btVector3& edge_a,
+                    const btVector3& edge_b, const btVector3& delta,
+                    btDiscreteCollisionDetectorInterface::Result& out) {
+  const btVector3 gap = witness_b - witness_a;
+  const btScalar ab = btDot(edge_a, edge_b);
+  const btScalar a_gap = btDot(edge_a, gap);
+  const btScalar b_gap = btDot(edge_b, gap);
+  const btScalar denom = 1.0f - ab * ab;
+  const btScalar limit = 1e30f;
+  auto clamp = [limit](btScalar t) { return t < -limit ? -limit : (t > limit ? limit : t); };
+  btScalar t_a = denom == 0.0f ? 0.0f : clamp((a_gap - b_gap * ab) / denom);
+  btScalar t_b = t_a * ab - b_gap;
+  if (t_b < -limit || t_b > limit) {
+    t_b = clamp(t_b);
+    t_a = clamp(t_b * ab + a_gap);
+  }
+  const btVector3 on_a = edge_a * t_a;
+  const btVector3 on_b = edge_b * t_b;
+  btVector3 normal = gap - on_a + on_b;
+  const btScalar length2 = normal.length2();
+  if (!(length2 > SIMD_EPSILON)) return;
+  const btScalar length = btSqrt(length2);
+  normal *= 1.f / length;
+  if (normal.dot(delta) < 0.f) normal *= -1.f;
+  out.addContactPoint(normal, witness_b + on_b, -length);
+}
+
+// Bullet's hull-hull contact with m_enableSatConvex, on FindSeparatingAxis.
+class HullHullAlgorithm : public btActivatingCollisionAlgorithm {
+ public:
+  HullHullAlgorithm(const btCollisionAlgorithmConstructionInfo& info,
+                    const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1)
+      : btActivatingCollisionAlgorithm(info, body0, body1), manifold_(info.m_manifold) {}
+  ~HullHullAlgorithm() override {
+    if (own_manifold_ && manifold_ != nullptr) m_dispatcher->releaseManifold(manifold_);
+  }
+  HullHullAlgorithm(const HullHullAlgorithm&) = delete;
+  HullHullAlgorithm& operator=(const HullHullAlgorithm&) = delete;
+
+  void processCollision(const btCollisionObjectWrapper* body0,
+                        const btCollisionObjectWrapper* body1, const btDispatcherInfo&,
+                        btManifoldResult* out) override {
+    if (manifold_ == nullptr) {
+      manifold_ =
+          m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
+      own_manifold_ = true;
+    }
+    out->setPersistentManifold(manifold_);
+    const btConvexPolyhedron& a = *Polyhedron(body0);
+    const btConvexPolyhedron& b = *Polyhedron(body1);
+    const btScalar threshold =
+        manifold_->getContactBreakingThreshold() + out->m_closestPointDistanceThreshold;
+    const btScalar min_distance = -1e30f;
+    btVector3 sep;
+    if (FindSeparatingAxis(a, b, body0->getWorldTransform(), body1->getWorldTransform(), &sep,
+                           *out)) {
+      clip_in_.resize(0);
+      btPolyhedralContactClipping::clipHullAgainstHull(
+          sep, a, b, body0->getWorldTransform(), body1->getWorldTransform(),
+          min_distance - threshold, threshold, clip_in_, clip_out_, *out);
+    }
+    if (own_manifold_) out->refreshContactPoints();
+  }
+
+  // Discrete worlds never ask.
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
+    return 1;
+  }
+
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    if (own_manifold_ && manifold_ != nullptr) manifolds.push_back(manifold_);
+  }
+
+  static const btConvexPolyhedron* Polyhedron(const btCollisionObjectWrapper* body) {
+    return static_cast<const btPolyhedralConvexShape*>(body->getCollisionShape())
+        ->getConvexPolyhedron();
+  }
+
+ private:
+  btPersistentManifold* manifold_;
+  bool own_manifold_{false};
+  btVertexArray clip_in_;
+  btVertexArray clip_out_;
+};
+
+// The dispatcher's pool hands out blocks the size of Bullet's largest algorithm.
+static_assert(sizeof(HullHullAlgorithm) <= sizeof(btConvexConvexAlgorithm));
+
+}  // namespace
+
+bool FindSeparatingAxis(const btConvexPolyhedron& a, const btConvexPolyhedron& b,
+                        const btTransform& X_WA, const btTransform& X_WB, btVector3* sep,
+                        btDiscreteCollisionDetectorInterface::Result& out) {
+  thread_local std::vector<btScalar> xyz_a, xyz_b;
+  thread_local btAlignedObjectArray<btVector3> edges_b;
+  WorldVertices world_a(a, X_WA, &xyz_a);
+  WorldVertices world_b(b, X_WB, &xyz_b);
+  const btVector3 delta = X_WA * a.m_localCenter - X_WB * b.m_localCenter;
+  btScalar least = FLT_MAX;
+  // An axis turned to point from B to A; false when it separates the hulls.
+  auto test = [&](btVector3 axis, btScalar* depth, btVector3* witness_a, btVector3* witness_b,
+                  bool* candidate) {
+    if (delta.dot(axis) < 0) axis *= -1.f;
+    *candidate = MayBeatLeast(X_WA, X_WB, delta, axis, a, b, least);
+    if (!*candidate) return true;
+    if (!Overlap(&world_a, &world_b, axis, depth, witness_a, witness_b)) return false;
+    *candidate = *depth < least;
+    if (*candidate) {
+      least = *depth;
+      *sep = axis;
+    }
+    return true;
+  };
+  btScalar depth;
+  btVector3 witness_a, witness_b;
+  bool better;
+  for (const auto& [hull, X_W] : {std::pair(&a, &X_WA), std::pair(&b, &X_WB)}) {
+    for (int i = 0; i < hull->m_faces.size(); ++i) {
+      const btScalar* plane = hull->m_faces[i].m_plane;
+      const btVector3 normal = X_W->getBasis() * btVector3(plane[0], plane[1], plane[2]);
+      if (!test(normal, &depth, &witness_a, &witness_b, &better)) return false;
+    }
+  }
+  edges_b.resize(b.m_uniqueEdges.size());
+  for (int j = 0; j < b.m_uniqueEdges.size(); ++j)
+    edges_b[j] = X_WB.getBasis() * b.m_uniqueEdges[j];
+  bool edge_contact = false;
+  btVector3 edge_a, edge_b, edge_witness_a, edge_witness_b;
+  for (int i = 0; i < a.m_uniqueEdges.size(); ++i) {
+    const btVector3 e_a = X_WA.getBasis() * a.m_uniqueEdges[i];
+    for (int j = 0; j < edges_b.size(); ++j) {
+      btVector3 cross = e_a.cross(edges_b[j]);
+      if (NearlyZero(cross)) continue;
+      cross = cross.normalize();
+      if (!test(cross, &depth, &witness_a, &witness_b, &better)) return false;
+      if (!better) continue;
+      edge_contact = true;
+      edge_a = e_a;
+      edge_b = edges_b[j];
+      edge_witness_a = witness_a;
+      edge_witness_b = witness_b;
+    }
+  }
+  if (edge_contact) AddEdgeContact(edge_witness_a, edge_witness_b, edge_a, edge_b, delta, out);
+  if (delta.dot(*sep) < 0.0f) *sep = -*sep;
+  return true;
+}
+
+btCollisionAlgorithm* HullContactCreateFunc::CreateCollisionAlgorithm(
+    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+    const btCollisionObjectWrapper* body1) {
+  const bool hulls = body0->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE &&
+                     body1->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE &&
+                     HullHullAlgorithm::Polyhedron(body0) != nullptr &&
+                     HullHullAlgorithm::Polyhedron(body1) != nullptr;
+  if (!hulls) return fallback_->CreateCollisionAlgorithm(info, body0, body1);
+  void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(HullHullAlgorithm));
+  return new (memory) HullHullAlgorithm(info, body0, body1);
+}
+
+}  // namespace ge::sim::internal

@@ -1,0 +1,119 @@
+#include "hull_contact.h"
+
+#include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
+#include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "gtest/gtest.h"
+
+namespace ge::sim::internal {
+namespace {
+
+// Every contact reported, as given.
+struct Contacts : btDiscreteCollisionDetectorInterface::Result {
+  struct Contact {
+    btVector3 normal, point;
+    btScalar depth;
+  };
+  void setShapeIdentifiersA(int, int) override {}
+  void setShapeIdentifiersB(int, int) override {}
+  void addContactPoint(const btVector3& normal, const btVector3& point, btScalar depth) override {
+    all.push_back({normal, point, depth});
+  }
+  std::vector<Contact> all;
+};
+
+bool SameBits(const btVector3& u, const btVector3& v) {
+  return std::memcmp(u.m_floats, v.m_floats, 3 * sizeof(btScalar)) == 0;
+}
+
+std::unique_ptr<btConvexHullShape> Hull(const std::vector<btVector3>& points) {
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (const btVector3& p : points) hull->addPoint(p, false);
+  hull->setMargin(0);
+  hull->recalcLocalAabb();
+  hull->initializePolyhedralFeatures();
+  return hull;
+}
+
+// A jaw's piece (a box), a part's piece (a 48-sided prism, as a turned part's hulls are) and
+// random blobs of 8-40 points, posed near each other: touching, overlapping and apart.
+std::vector<std::unique_ptr<btConvexHullShape>> Shapes(std::mt19937* rng) {
+  std::vector<std::unique_ptr<btConvexHullShape>> shapes;
+  std::vector<btVector3> box;
+  for (int i = 0; i < 8; ++i) {
+    box.emplace_back(i & 1 ? 0.01f : -0.01f, i & 2 ? 0.0025f : -0.0025f, i & 4 ? 0.05f : -0.05f);
+  }
+  shapes.push_back(Hull(box));
+  std::vector<btVector3> prism;
+  for (int i = 0; i < 48; ++i) {
+    const float angle = 2 * SIMD_PI * static_cast<float>(i) / 48;
+    for (float z : {-0.02f, 0.02f}) {
+      prism.emplace_back(0.0175f * std::cos(angle), 0.0175f * std::sin(angle), z);
+    }
+  }
+  shapes.push_back(Hull(prism));
+  std::uniform_real_distribution<float> coordinate(-0.02f, 0.02f);
+  std::uniform_int_distribution<int> count(8, 40);
+  for (int s = 0; s < 6; ++s) {
+    std::vector<btVector3> blob;
+    for (int i = count(*rng); i > 0; --i) {
+      blob.emplace_back(coordinate(*rng), coordinate(*rng), coordinate(*rng));
+    }
+    shapes.push_back(Hull(blob));
+  }
+  return shapes;
+}
+
+btTransform RandomPose(std::mt19937* rng, float reach) {
+  std::normal_distribution<float> normal(0, 1);
+  std::uniform_real_distribution<float> offset(-reach, reach);
+  const btVector3 axis(normal(*rng), normal(*rng), normal(*rng));
+  return btTransform(btQuaternion(axis.normalized(), offset(*rng) * 100),
+                     btVector3(offset(*rng), offset(*rng), offset(*rng)));
+}
+
+// The whole point of the test above is to be Bullet's test, bit for bit, only faster.
+TEST(HullContactTest, FindsBulletsAxisAndContactsToTheBit) {
+  std::mt19937 rng(7);
+  const auto shapes = Shapes(&rng);
+  int overlapping = 0;
+  int apart = 0;
+  int edge_contacts = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const btConvexPolyhedron& a = *shapes[trial % shapes.size()]->getConvexPolyhedron();
+    const btConvexPolyhedron& b =
+        *shapes[(trial / shapes.size()) % shapes.size()]->getConvexPolyhedron();
+    const btTransform X_WA = RandomPose(&rng, 0.02f);
+    const btTransform X_WB = RandomPose(&rng, 0.02f);
+    btVector3 bullet_sep(0, 0, 0), our_sep(0, 0, 0);
+    Contacts bullet, ours;
+    const bool bullet_found =
+        btPolyhedralContactClipping::findSeparatingAxis(a, b, X_WA, X_WB, bullet_sep, bullet);
+    const bool found = FindSeparatingAxis(a, b, X_WA, X_WB, &our_sep, ours);
+    ASSERT_EQ(found, bullet_found) << "trial " << trial;
+    (found ? overlapping : apart) += 1;
+    if (found) {
+      ASSERT_TRUE(SameBits(our_sep, bullet_sep)) << "trial " << trial;
+    }
+    ASSERT_EQ(ours.all.size(), bullet.all.size()) << "trial " << trial;
+    for (size_t i = 0; i < ours.all.size(); ++i) {
+      EXPECT_TRUE(SameBits(ours.all[i].normal, bullet.all[i].normal)) << "trial " << trial;
+      EXPECT_TRUE(SameBits(ours.all[i].point, bullet.all[i].point)) << "trial " << trial;
+      EXPECT_EQ(std::memcmp(&ours.all[i].depth, &bullet.all[i].depth, sizeof(btScalar)), 0);
+      ++edge_contacts;
+    }
+  }
+  // Both answers and the edge-edge contact were exercised.
+  EXPECT_GT(overlapping, 500);
+  EXPECT_GT(apart, 500);
+  EXPECT_GT(edge_contacts, 50);
+}
+
+}  // namespace
+}  // namespace ge::sim::internal
