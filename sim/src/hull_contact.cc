@@ -111,6 +111,10 @@ bool MayBeatLeast(const btTransform& X_WA, const btTransform& X_WB, const btVect
                   const btVector3& axis, const btConvexPolyhedron& a, const btConvexPolyhedron& b,
                   btScalar least) {
   const btScalar dp = delta.dot(axis);
+  // The inscribed spheres first: each inner radius is at least its sphere's, rounding keeps
+  // order, and dp >= 0 (the axis points from B to A), so when the spheres overlap by more
+  // than `least`, Bullet's inner shapes do too, and the two rotations are not needed.
+  if (b.m_radius + a.m_radius - dp > least) return false;
   const btScalar radii = InnerRadius(b, ToLocal(X_WB.getBasis(), axis)) +
                          InnerRadius(a, ToLocal(X_WA.getBasis(), axis));
   const btScalar d0 = radii + dp;
