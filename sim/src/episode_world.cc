@@ -80,6 +80,10 @@ void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shap
   world.getDispatchInfo().m_enableSatConvex = true;
   dispatcher.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
                                          &hull_contacts);
+  dispatcher.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE,
+                                         &hull_plane);
+  dispatcher.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
+                                         &plane_hull);
   // A body on a plane touches it with a whole face from its first step, not one corner a
   // step: the corner alone tips a resting neighbour by 1e-4 rad as an episode starts.
   config.setPlaneConvexMultipointIterations();

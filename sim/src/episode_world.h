@@ -49,6 +49,10 @@ struct EpisodeWorld {
   btDefaultCollisionConfiguration config;
   HullContactCreateFunc hull_contacts{config.getCollisionAlgorithmCreateFunc(
       CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
+  HullPlaneCreateFunc hull_plane{
+      config.getCollisionAlgorithmCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE)};
+  HullPlaneCreateFunc plane_hull{
+      config.getCollisionAlgorithmCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;

@@ -214,8 +214,74 @@ class HullHullAlgorithm : public btActivatingCollisionAlgorithm {
   btVertexArray clip_out_;
 };
 
+// A hull against a plane by Bullet's algorithm `inner`, which it owns, unless the hull's box is
+// out of the contacts' reach.
+class HullPlaneAlgorithm : public btCollisionAlgorithm {
+ public:
+  HullPlaneAlgorithm(const btCollisionAlgorithmConstructionInfo& info, btCollisionAlgorithm* inner)
+      : btCollisionAlgorithm(info), inner_(inner) {
+    btManifoldArray manifolds;
+    inner_->getAllContactManifolds(manifolds);
+    if (manifolds.size() == 1) manifold_ = manifolds[0];
+  }
+  ~HullPlaneAlgorithm() override {
+    inner_->~btCollisionAlgorithm();
+    m_dispatcher->freeCollisionAlgorithm(inner_);
+  }
+  HullPlaneAlgorithm(const HullPlaneAlgorithm&) = delete;
+  HullPlaneAlgorithm& operator=(const HullPlaneAlgorithm&) = delete;
+
+  void processCollision(const btCollisionObjectWrapper* body0,
+                        const btCollisionObjectWrapper* body1, const btDispatcherInfo& info,
+                        btManifoldResult* out) override {
+    if (manifold_ == nullptr || !OutOfReach(body0, body1, *out)) {
+      inner_->processCollision(body0, body1, info, out);
+      return;
+    }
+    // What Bullet's algorithm does when every one of its searches finds nothing.
+    out->setPersistentManifold(manifold_);
+    if (manifold_->getNumContacts() > 0) out->refreshContactPoints();
+  }
+
+  btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1,
+                                 const btDispatcherInfo& info, btManifoldResult* out) override {
+    return inner_->calculateTimeOfImpact(body0, body1, info, out);
+  }
+
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    inner_->getAllContactManifolds(manifolds);
+  }
+
+ private:
+  // Whether the hull's bounding box (which holds the hull and its margin) lies beyond the
+  // reach of a contact above the plane, with 0.1 mm to spare for rounding. Every point Bullet
+  // tries is the hull's, so it would then find none.
+  bool OutOfReach(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                  const btManifoldResult& out) const {
+    const bool hull_first =
+        body0->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE;
+    const btCollisionObjectWrapper* hull = hull_first ? body0 : body1;
+    const btCollisionObjectWrapper* plane = hull_first ? body1 : body0;
+    const auto* shape = static_cast<const btStaticPlaneShape*>(plane->getCollisionShape());
+    const btTransform& X_WP = plane->getWorldTransform();
+    const btVector3 n_W = X_WP.getBasis() * shape->getPlaneNormal();
+    const btScalar offset_W = shape->getPlaneConstant() + n_W.dot(X_WP.getOrigin());
+    btVector3 lo, hi;
+    hull->getCollisionShape()->getAabb(hull->getWorldTransform(), lo, hi);
+    btScalar nearest = -offset_W;
+    for (int i = 0; i < 3; ++i) nearest += n_W[i] * (n_W[i] > 0 ? lo[i] : hi[i]);
+    const btScalar reach =
+        manifold_->getContactBreakingThreshold() + out.m_closestPointDistanceThreshold;
+    return nearest > reach + 1e-4f;
+  }
+
+  btCollisionAlgorithm* inner_;
+  btPersistentManifold* manifold_{nullptr};  // the inner algorithm's own, if it has one
+};
+
 // The dispatcher's pool hands out blocks the size of Bullet's largest algorithm.
 static_assert(sizeof(HullHullAlgorithm) <= sizeof(btConvexConvexAlgorithm));
+static_assert(sizeof(HullPlaneAlgorithm) <= sizeof(btConvexConvexAlgorithm));
 
 }  // namespace
 
@@ -287,6 +353,14 @@ btCollisionAlgorithm* HullContactCreateFunc::CreateCollisionAlgorithm(
   if (!hulls) return fallback_->CreateCollisionAlgorithm(info, body0, body1);
   void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(HullHullAlgorithm));
   return new (memory) HullHullAlgorithm(info, body0, body1);
+}
+
+btCollisionAlgorithm* HullPlaneCreateFunc::CreateCollisionAlgorithm(
+    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+    const btCollisionObjectWrapper* body1) {
+  btCollisionAlgorithm* inner = fallback_->CreateCollisionAlgorithm(info, body0, body1);
+  void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(HullPlaneAlgorithm));
+  return new (memory) HullPlaneAlgorithm(info, inner);
 }
 
 }  // namespace ge::sim::internal

@@ -29,4 +29,20 @@ class HullContactCreateFunc : public btCollisionAlgorithmCreateFunc {
   btCollisionAlgorithmCreateFunc* fallback_;
 };
 
+// A hull against a static plane: Bullet's own algorithm (`fallback`'s), except where the
+// hull's bounding box is farther from the plane than a contact reaches. There Bullet finds
+// nothing, yet with multipoint iterations it runs four support searches over the hull's
+// vertices every step (one, and three more because the one found nothing); this finds
+// nothing at once. Register it for both orders of the pair, each with its fallback.
+class HullPlaneCreateFunc : public btCollisionAlgorithmCreateFunc {
+ public:
+  explicit HullPlaneCreateFunc(btCollisionAlgorithmCreateFunc* fallback) : fallback_(fallback) {}
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                 const btCollisionObjectWrapper* body0,
+                                                 const btCollisionObjectWrapper* body1) override;
+
+ private:
+  btCollisionAlgorithmCreateFunc* fallback_;
+};
+
 }  // namespace ge::sim::internal
