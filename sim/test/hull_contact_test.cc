@@ -2,6 +2,7 @@
 
 #include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <cmath>
 #include <cstring>
@@ -113,6 +114,95 @@ TEST(HullContactTest, FindsBulletsAxisAndContactsToTheBit) {
   EXPECT_GT(overlapping, 500);
   EXPECT_GT(apart, 500);
   EXPECT_GT(edge_contacts, 50);
+}
+
+// Two tumbling compounds of hulls dropped on a plane and onto each other, once with Bullet's
+// algorithms and once with ours: the same motion to the bit.
+class DropWorld {
+ public:
+  DropWorld(const std::vector<std::unique_ptr<btConvexHullShape>>& hulls, bool ours) {
+    world_.getDispatchInfo().m_enableSatConvex = true;
+    config_.setPlaneConvexMultipointIterations();
+    if (ours) {
+      dispatcher_.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE,
+                                              CONVEX_HULL_SHAPE_PROXYTYPE, &hull_hull_);
+      dispatcher_.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE,
+                                              &hull_plane_);
+      dispatcher_.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
+                                              &plane_hull_);
+    }
+    world_.setGravity(btVector3(0, 0, -9.81f));
+    Add(&plane_, btTransform::getIdentity(), 0);
+    for (int b = 0; b < 2; ++b) {
+      auto compound = std::make_unique<btCompoundShape>();
+      for (size_t i = 0; i < hulls.size(); ++i) {
+        compound->addChildShape(
+            btTransform(btQuaternion::getIdentity(), btVector3(0.03f * i, 0.01f * b, 0)),
+            hulls[i].get());
+      }
+      Add(compound.get(),
+          btTransform(btQuaternion(btVector3(1, 2, 3).normalized(), 0.4f + b),
+                      btVector3(0.01f * b, 0, 0.05f + 0.06f * b)),
+          1);
+      compounds_.push_back(std::move(compound));
+    }
+  }
+  ~DropWorld() {
+    for (auto& body : bodies_) world_.removeRigidBody(body.get());
+  }
+  // Every body's pose after `steps` steps of 1/240 s.
+  std::vector<btTransform> Run(int steps) {
+    for (int i = 0; i < steps; ++i) world_.stepSimulation(1.0f / 240, 0);
+    std::vector<btTransform> poses;
+    for (auto& body : bodies_) poses.push_back(body->getWorldTransform());
+    return poses;
+  }
+
+ private:
+  void Add(btCollisionShape* shape, const btTransform& X, btScalar mass) {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+    bodies_.push_back(std::make_unique<btRigidBody>(
+        btRigidBody::btRigidBodyConstructionInfo(mass, nullptr, shape, inertia)));
+    bodies_.back()->setWorldTransform(X);
+    bodies_.back()->setActivationState(DISABLE_DEACTIVATION);
+    world_.addRigidBody(bodies_.back().get());
+  }
+
+  btDefaultCollisionConfiguration config_;
+  HullContactCreateFunc hull_hull_{config_.getCollisionAlgorithmCreateFunc(
+      CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
+  HullPlaneCreateFunc hull_plane_{
+      config_.getCollisionAlgorithmCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE)};
+  HullPlaneCreateFunc plane_hull_{
+      config_.getCollisionAlgorithmCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
+  btCollisionDispatcher dispatcher_{&config_};
+  btDbvtBroadphase broadphase_;
+  btSequentialImpulseConstraintSolver solver_;
+  btDiscreteDynamicsWorld world_{&dispatcher_, &broadphase_, &solver_, &config_};
+  btStaticPlaneShape plane_{btVector3(0, 0, 1), 0};
+  std::vector<std::unique_ptr<btCompoundShape>> compounds_;
+  std::vector<std::unique_ptr<btRigidBody>> bodies_;
+};
+
+TEST(HullContactTest, BodiesMoveAsWithBulletsAlgorithmsToTheBit) {
+  std::mt19937 rng(11);
+  const auto hulls = Shapes(&rng);
+  DropWorld bullet(hulls, false);
+  DropWorld ours(hulls, true);
+  for (int second = 0; second < 2; ++second) {
+    const std::vector<btTransform> expected = bullet.Run(240);
+    const std::vector<btTransform> got = ours.Run(240);
+    for (size_t b = 0; b < got.size(); ++b) {
+      EXPECT_TRUE(SameBits(got[b].getOrigin(), expected[b].getOrigin())) << "body " << b;
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_TRUE(SameBits(got[b].getBasis()[r], expected[b].getBasis()[r])) << "body " << b;
+      }
+    }
+    // The compounds came to rest on the plane (so contacts were made), not fell through.
+    EXPECT_GT(got[1].getOrigin().z(), -0.01f);
+    EXPECT_LT(got[2].getOrigin().z(), 0.2f);
+  }
 }
 
 }  // namespace
