@@ -12,6 +12,13 @@
 namespace ge::sim::internal {
 namespace {
 
+// The first i < n with d[i] == value, or n.
+int FirstEqual(const btScalar* d, int n, btScalar value) {
+  int i = 0;
+  while (i < n && !(d[i] == value)) ++i;
+  return i;
+}
+
 // A hull's vertices in the world, as three coordinate arrays, moved there on first use. The
 // arrays are the thread's, reused from call to call.
 class WorldVertices {
@@ -20,7 +27,9 @@ class WorldVertices {
       : hull_(hull), X_W_(X_W), xyz_(*xyz) {}
 
   // The least and the greatest projection of a vertex on `dir`, each with the first vertex
-  // that has it: btConvexPolyhedron::project's answer, from the same products.
+  // that has it: btConvexPolyhedron::project's answer, from the same products. Least and
+  // greatest are exact in any order, so four lanes look for them; the first vertex that
+  // has each value is then Bullet's (and its product Bullet's bits, were it a signed zero).
   void Project(const btVector3& dir, btScalar* lo, btScalar* hi, btVector3* at_lo,
                btVector3* at_hi) {
     const int n = hull_.m_vertices.size();
@@ -28,28 +37,39 @@ class WorldVertices {
     const btScalar* x = xyz_.data();
     const btScalar* y = x + n;
     const btScalar* z = y + n;
-    *lo = FLT_MAX;
-    *hi = -FLT_MAX;
-    int i_lo = 0;
-    int i_hi = 0;
-    for (int i = 0; i < n; ++i) {
-      const btScalar d = x[i] * dir.x() + y[i] * dir.y() + z[i] * dir.z();
-      if (d < *lo) {
-        *lo = d;
-        i_lo = i;
-      }
-      if (d > *hi) {
-        *hi = d;
-        i_hi = i;
+    btScalar* d = xyz_.data() + 3 * n;
+    for (int i = 0; i < n; ++i) d[i] = x[i] * dir.x() + y[i] * dir.y() + z[i] * dir.z();
+    btScalar lane_lo[4] = {FLT_MAX, FLT_MAX, FLT_MAX, FLT_MAX};
+    btScalar lane_hi[4] = {-FLT_MAX, -FLT_MAX, -FLT_MAX, -FLT_MAX};
+    for (int i = 0; i < n; i += 4) {
+      for (int k = 0; k < 4 && i + k < n; ++k) {
+        lane_lo[k] = d[i + k] < lane_lo[k] ? d[i + k] : lane_lo[k];
+        lane_hi[k] = d[i + k] > lane_hi[k] ? d[i + k] : lane_hi[k];
       }
     }
-    at_lo->setValue(x[i_lo], y[i_lo], z[i_lo]);
-    at_hi->setValue(x[i_hi], y[i_hi], z[i_hi]);
+    btScalar least = lane_lo[0];
+    btScalar greatest = lane_hi[0];
+    for (int k = 1; k < 4; ++k) {
+      least = lane_lo[k] < least ? lane_lo[k] : least;
+      greatest = lane_hi[k] > greatest ? lane_hi[k] : greatest;
+    }
+    const int i_lo = FirstEqual(d, n, least);
+    const int i_hi = FirstEqual(d, n, greatest);
+    *lo = FLT_MAX;
+    *hi = -FLT_MAX;
+    if (i_lo < n) {
+      *lo = d[i_lo];
+      at_lo->setValue(x[i_lo], y[i_lo], z[i_lo]);
+    }
+    if (i_hi < n) {
+      *hi = d[i_hi];
+      at_hi->setValue(x[i_hi], y[i_hi], z[i_hi]);
+    }
   }
 
  private:
   void Move(int n) {
-    xyz_.resize(3 * static_cast<size_t>(n));
+    xyz_.resize(4 * static_cast<size_t>(n));  // x, y, z, and the products of Project
     for (int i = 0; i < n; ++i) {
       const btVector3 p = X_W_ * hull_.m_vertices[i];
       xyz_[i] = p.x();
