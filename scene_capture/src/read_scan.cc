@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "cloud_header.h"
 #include "ge/core/error.h"
 #include "ge/scene_capture/scene_capture.h"
 #include "pcl_stages.h"
@@ -119,8 +120,10 @@ Scan ReadCloud(const std::string& path) {
   try {
     if (ext == ".pcd") {
       if (!HasPcdDataLine(path)) Fail(path, "not a PCD file, or its header is cut short");
+      internal::CheckCloudHeader(path, /*pcd=*/true);
       status = pcl::io::loadPCDFile(path, blob, origin, orientation);
     } else if (ext == ".ply") {
+      internal::CheckCloudHeader(path, /*pcd=*/false);
       status = pcl::io::loadPLYFile(path, blob, origin, orientation);
     } else {
       Fail(path, "unknown cloud format '" + ext + "' (expected .pcd or .ply)");

@@ -159,9 +159,71 @@ TEST(ReadCloudTest, TruncatedFiles) {
     SCOPED_TRACE(cut);
     EXPECT_THAT([&] { ReadCloud(cut); },
                 ThrowsMessage<InputError>(
-                    AllOf(HasSubstr(cut + ": "),
+                    AllOf(HasSubstr(cut + ":"),  // "file: " or "file:line: "
                           ::testing::AnyOf(HasSubstr("truncated"), HasSubstr("cut short")))));
   }
+}
+
+// A cloud file of the given header and `data_bytes` zero bytes of data.
+std::string WriteCloud(const std::string& path, const std::string& header, std::size_t data_bytes) {
+  std::ofstream(path, std::ios::binary) << header << std::string(data_bytes, '\0');
+  return path;
+}
+
+const char* const kPcdHeader =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+    "WIDTH {N}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {N}\nDATA {FORMAT}\n";
+const char* const kPlyHeader =
+    "ply\nformat {FORMAT} 1.0\nelement vertex {N}\nproperty float x\nproperty float y\n"
+    "property float z\nend_header\n";
+
+std::string Fill(std::string text, const std::string& n, const std::string& format) {
+  for (const auto& [key, value] :
+       {std::pair<std::string, std::string>("{N}", n), {"{FORMAT}", format}}) {
+    for (std::size_t at; (at = text.find(key)) != std::string::npos;)
+      text.replace(at, key.size(), value);
+  }
+  return text;
+}
+
+// A header's counts are checked before PCL allocates for them: a huge claim is refused at
+// once (it was std::bad_alloc), and so is one the file's bytes cannot hold.
+TEST(ReadCloudTest, CountsInTheHeaderAreCheckedAgainstTheLimitAndTheFile) {
+  const std::string dir = testing::FreshDir("header_counts");
+  struct Case {
+    std::string file, header;
+    std::size_t data_bytes;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"huge.pcd", Fill(kPcdHeader, "16000000000000000000", "binary"), 12,
+       "huge.pcd:10: POINTS (16000000000000000000) must be at most 100000000, the points a "
+       "cloud may hold"},
+      {"huge.ply", Fill(kPlyHeader, "4000000000", "binary_little_endian"), 12,
+       "huge.ply:3: element vertex (4000000000) must be at most 100000000, the points a cloud "
+       "may hold"},
+      {"overflow.pcd", Fill(kPcdHeader, "99999999999999999999", "binary"), 12,
+       "overflow.pcd:7: WIDTH (99999999999999999999) must be a whole number of at most "
+       "18446744073709551615"},
+      {"short.pcd", Fill(kPcdHeader, "1000", "binary"), 600,
+       "short.pcd:10: POINTS (1000) needs at least 12000 bytes of data, but the file holds 600 "
+       "after its header"},
+      {"short_ascii.pcd", Fill(kPcdHeader, "1000", "ascii"), 600,
+       "short_ascii.pcd:10: POINTS (1000) needs at least 5999 bytes of data"},
+      {"short_compressed.pcd", Fill(kPcdHeader, "10000000", "binary_compressed"), 600,
+       "short_compressed.pcd:10: POINTS (10000000) needs at least 1200000 bytes of data"},
+      {"short.ply", Fill(kPlyHeader, "60", "binary_little_endian"), 600,
+       "short.ply:3: element vertex (60) needs at least 720 bytes of data, but the file holds "
+       "600 after its header"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = WriteCloud(dir + "/" + c.file, c.header, c.data_bytes);
+    SCOPED_TRACE(c.file);
+    EXPECT_THAT([&] { ReadCloud(path); }, ThrowsMessage<InputError>(HasSubstr(c.message)));
+  }
+  // A header that fits its data still reads.
+  const std::string fits = WriteCloud(dir + "/fits.pcd", Fill(kPcdHeader, "50", "binary"), 600);
+  EXPECT_EQ(ReadCloud(fits).points.size(), 50u);
 }
 
 // A 4 x 3 image: the pixel values and where they must land.
