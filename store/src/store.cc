@@ -239,8 +239,18 @@ class Store::Impl {
 
   const std::string& path() const { return path_; }
 
+  // A damaged file or a full disk is the user's to mend (exit 2); any other failure is ours.
   [[noreturn]] void Fail(std::string_view doing) const {
-    throw std::runtime_error(path_ + ": " + std::string(doing) + ": " + sqlite3_errmsg(db_.get()));
+    const std::string what = std::string(doing) + ": " + sqlite3_errmsg(db_.get());
+    switch (sqlite3_errcode(db_.get())) {
+      case SQLITE_CORRUPT:
+      case SQLITE_NOTADB:
+        ThrowInputError({path_}, "the store is damaged (" + what + ")");
+      case SQLITE_FULL:
+        ThrowInputError({path_}, "the disk is full (" + what + ")");
+      default:
+        throw std::runtime_error(path_ + ": " + what);
+    }
   }
   void Check(int rc, std::string_view doing) const {
     if (rc != SQLITE_OK) Fail(doing);
@@ -612,13 +622,13 @@ double ColumnFigure(sqlite3_stmt* s, int i) {
 }
 
 // The schema's CHECK constraints admit only ToString() names, so a miss means the file
-// was edited by hand.
+// was edited by hand: the user's to mend.
 template <typename Enum, std::size_t N>
 Enum Parse(const std::array<Enum, N>& values, std::string_view text, const std::string& where) {
   for (Enum v : values) {
     if (ToString(v) == text) return v;
   }
-  throw std::runtime_error(where + ": unknown value '" + std::string(text) + "'");
+  throw InputError(where + ": unknown value '" + std::string(text) + "'");
 }
 
 }  // namespace
