@@ -20,11 +20,30 @@ add_library(ge_warnings INTERFACE)
 target_compile_options(ge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                              $<$<BOOL:${GE_WERROR}>:-Werror>)
 add_library(ge_strict_warnings INTERFACE)
-target_compile_options(ge_strict_warnings INTERFACE -Wconversion)
+# Clang's -Wconversion also warns of every signed index into a vector; GCC's does not.
+target_compile_options(ge_strict_warnings INTERFACE -Wconversion
+                                                    $<$<CXX_COMPILER_ID:Clang>:-Wno-sign-conversion>)
 target_link_libraries(ge_strict_warnings INTERFACE ge_warnings)
 set(GE_FLOAT_BOUNDARY_DIRS sim bench)
 
 include(cmake/Dependencies.cmake)
+
+# Sanitizers for every target of the build (give it its own build folder): address,undefined
+# or thread. A report stops the program (no recovery), so a test that trips one fails.
+set(GE_SANITIZE "" CACHE STRING "Sanitizers: address,undefined or thread (empty: none)")
+if(GE_SANITIZE)
+  add_compile_options(-fsanitize=${GE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GE_SANITIZE})
+endif()
+# The libFuzzer targets in fuzz/ (clang only); every library then carries the fuzzer's
+# coverage instrumentation.
+option(GE_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(GE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GE_FUZZ=ON needs clang: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 if(GE_BUILD_TESTS)
   enable_testing()
@@ -56,6 +75,9 @@ if(GE_BUILD_TESTS)
 endif()
 if(GE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(GE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Every target of ours gets its warnings here, in one place.

@@ -310,7 +310,7 @@ Store::Impl::Layout Store::Impl::Inspect() const {
     rc = sqlite3_step(s.get());
     if (rc == SQLITE_ROW) rc = SQLITE_OK;
   }
-  if (rc == SQLITE_NOTADB || rc == SQLITE_CORRUPT) {
+  if (rc == SQLITE_NOTADB) {
     ThrowInputError({path_}, std::string("not a gripper-eval store: ") + sqlite3_errmsg(db_.get()));
   }
   Check(rc, "reading the store header");

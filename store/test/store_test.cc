@@ -437,6 +437,31 @@ TEST_F(StoreTest, SqliteErrorsNameTheFile) {
           path_ + ": writing stage 'samples' of run 7: the run is missing or not running")));
 }
 
+// A store whose pages were overwritten, or cut short, is the user's to mend (exit 2), not
+// our internal error.
+TEST_F(StoreTest, ADamagedOrTruncatedStoreIsTheUsersError) {
+  std::int64_t run = 0;
+  {
+    auto store = Store::Open(path_);
+    run = store->BeginRun(kRun);
+    store->WriteGraspStage(run, "samples", MakeGrasps(3000, 1), 0);
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path_);
+  ASSERT_GT(size, 16 * 4096u);
+  const std::string copy = path_ + ".whole";
+  std::filesystem::copy_file(path_, copy);
+  const auto read_all = [&] { Store::Open(path_)->ReadGrasps(run, "samples"); };
+  {
+    std::fstream file(path_, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(static_cast<std::streamoff>(size / 4096 / 2 * 4096));
+    file << std::string(4096, '\xff');
+  }
+  EXPECT_THAT(read_all, ThrowsMessage<InputError>(HasSubstr(path_ + ": the store is damaged (")));
+  std::filesystem::copy_file(copy, path_, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(path_, size / 2);
+  EXPECT_THAT(read_all, ThrowsMessage<InputError>(HasSubstr(path_ + ": the store is damaged (")));
+}
+
 TEST_F(StoreTest, RejectsNonSqliteFile) {
   { std::ofstream(path_) << "solid cube\n  facet normal 0 0 1\n"; }
   const std::string before = ReadBytes(path_);
