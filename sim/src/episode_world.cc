@@ -78,12 +78,7 @@ void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shap
   // it tipped into the part. With whole-face patches a 1 kg box with mu 0.4 is held from the
   // Coulomb limit up, as it should be.
   world.getDispatchInfo().m_enableSatConvex = true;
-  dispatcher.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
-                                         &hull_contacts);
-  dispatcher.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE,
-                                         &hull_plane);
-  dispatcher.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
-                                         &plane_hull);
+  contact_algorithms.Register(&dispatcher);
   // A body on a plane touches it with a whole face from its first step, not one corner a
   // step: the corner alone tips a resting neighbour by 1e-4 rad as an episode starts.
   config.setPlaneConvexMultipointIterations();

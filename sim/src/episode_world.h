@@ -47,12 +47,7 @@ struct EpisodeWorld {
   std::string Name(const btCollisionObject* o) const;
 
   btDefaultCollisionConfiguration config;
-  HullContactCreateFunc hull_contacts{config.getCollisionAlgorithmCreateFunc(
-      CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
-  HullPlaneCreateFunc hull_plane{
-      config.getCollisionAlgorithmCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE)};
-  HullPlaneCreateFunc plane_hull{
-      config.getCollisionAlgorithmCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
+  ContactAlgorithms contact_algorithms{&config};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;

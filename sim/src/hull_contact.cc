@@ -363,24 +363,70 @@ bool FindSeparatingAxis(const btConvexPolyhedron& a, const btConvexPolyhedron& b
   return true;
 }
 
-btCollisionAlgorithm* HullContactCreateFunc::CreateCollisionAlgorithm(
-    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
-    const btCollisionObjectWrapper* body1) {
+namespace {
+
+btCollisionAlgorithm* MakeHullHull(btCollisionAlgorithmConstructionInfo& info,
+                                   const btCollisionObjectWrapper* body0,
+                                   const btCollisionObjectWrapper* body1,
+                                   btCollisionAlgorithmCreateFunc* fallback) {
   const bool hulls = body0->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE &&
                      body1->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE &&
                      HullHullAlgorithm::Polyhedron(body0) != nullptr &&
                      HullHullAlgorithm::Polyhedron(body1) != nullptr;
-  if (!hulls) return fallback_->CreateCollisionAlgorithm(info, body0, body1);
+  if (!hulls) return fallback->CreateCollisionAlgorithm(info, body0, body1);
   void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(HullHullAlgorithm));
   return new (memory) HullHullAlgorithm(info, body0, body1);
 }
 
-btCollisionAlgorithm* HullPlaneCreateFunc::CreateCollisionAlgorithm(
-    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
-    const btCollisionObjectWrapper* body1) {
-  btCollisionAlgorithm* inner = fallback_->CreateCollisionAlgorithm(info, body0, body1);
+btCollisionAlgorithm* MakeHullPlane(btCollisionAlgorithmConstructionInfo& info,
+                                    const btCollisionObjectWrapper* body0,
+                                    const btCollisionObjectWrapper* body1,
+                                    btCollisionAlgorithmCreateFunc* fallback) {
+  btCollisionAlgorithm* inner = fallback->CreateCollisionAlgorithm(info, body0, body1);
   void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(HullPlaneAlgorithm));
   return new (memory) HullPlaneAlgorithm(info, inner);
+}
+
+}  // namespace
+
+// Makes one of our algorithms for a pair of shape types, with the configuration's own for
+// that pair to fall back on.
+class ContactAlgorithms::CreateFunc : public btCollisionAlgorithmCreateFunc {
+ public:
+  using Make = btCollisionAlgorithm* (*)(btCollisionAlgorithmConstructionInfo&,
+                                         const btCollisionObjectWrapper*,
+                                         const btCollisionObjectWrapper*,
+                                         btCollisionAlgorithmCreateFunc*);
+  CreateFunc(Make make, btCollisionAlgorithmCreateFunc* fallback)
+      : make_(make), fallback_(fallback) {}
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                 const btCollisionObjectWrapper* body0,
+                                                 const btCollisionObjectWrapper* body1) override {
+    return make_(info, body0, body1, fallback_);
+  }
+
+ private:
+  Make make_;
+  btCollisionAlgorithmCreateFunc* fallback_;
+};
+
+ContactAlgorithms::ContactAlgorithms(btCollisionConfiguration* config) {
+  const auto add = [&](int type0, int type1, CreateFunc::Make make) {
+    pairs_.push_back({type0, type1,
+                      std::make_unique<CreateFunc>(
+                          make, config->getCollisionAlgorithmCreateFunc(type0, type1))});
+  };
+  add(CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, MakeHullHull);
+  add(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE, MakeHullPlane);
+  add(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, MakeHullPlane);
+}
+
+ContactAlgorithms::~ContactAlgorithms() = default;
+
+void ContactAlgorithms::Register(btCollisionDispatcher* dispatcher) {
+  for (const Pair& p : pairs_) {
+    dispatcher->registerCollisionCreateFunc(p.type0, p.type1, p.create.get());
+  }
 }
 
 }  // namespace ge::sim::internal

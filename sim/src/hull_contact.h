@@ -2,6 +2,9 @@
 
 #include <btBulletCollisionCommon.h>
 
+#include <memory>
+#include <vector>
+
 namespace ge::sim::internal {
 
 // Bullet's separating-axis test between two convex polyhedra (the one
@@ -15,34 +18,33 @@ bool FindSeparatingAxis(const btConvexPolyhedron& a, const btConvexPolyhedron& b
                         const btTransform& X_WA, const btTransform& X_WB, btVector3* sep,
                         btDiscreteCollisionDetectorInterface::Result& out);
 
-// Collides two btConvexHullShapes with polyhedral features by the test above and Bullet's own
-// contact clipping, exactly as Bullet's convex algorithm does with m_enableSatConvex; other
-// pairs get `fallback`'s algorithm. Register it with the dispatcher for hull-hull pairs.
-class HullContactCreateFunc : public btCollisionAlgorithmCreateFunc {
+// Our contact algorithms, for one world whose dispatcher uses the separating-axis test
+// (m_enableSatConvex):
+// - two btConvexHullShapes with polyhedral features collide by the test above and Bullet's
+//   own contact clipping, exactly as Bullet's convex algorithm does;
+// - a hull against a static plane is Bullet's algorithm, except where the hull's bounding box
+//   is farther from the plane than a contact reaches: Bullet finds nothing there, yet with
+//   multipoint iterations it searches the hull's vertices four times every step (once, and
+//   three more because the first found nothing); this finds nothing at once.
+// Every other pair, and a hull pair without polyhedral features, keeps the configuration's
+// algorithm. Make it from the world's configuration and Register it with its dispatcher; it
+// must outlive the dispatcher.
+class ContactAlgorithms {
  public:
-  explicit HullContactCreateFunc(btCollisionAlgorithmCreateFunc* fallback) : fallback_(fallback) {}
-  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
-                                                 const btCollisionObjectWrapper* body0,
-                                                 const btCollisionObjectWrapper* body1) override;
+  explicit ContactAlgorithms(btCollisionConfiguration* config);
+  ~ContactAlgorithms();
+  ContactAlgorithms(const ContactAlgorithms&) = delete;
+  ContactAlgorithms& operator=(const ContactAlgorithms&) = delete;
+
+  void Register(btCollisionDispatcher* dispatcher);
 
  private:
-  btCollisionAlgorithmCreateFunc* fallback_;
-};
-
-// A hull against a static plane: Bullet's own algorithm (`fallback`'s), except where the
-// hull's bounding box is farther from the plane than a contact reaches. There Bullet finds
-// nothing, yet with multipoint iterations it runs four support searches over the hull's
-// vertices every step (one, and three more because the one found nothing); this finds
-// nothing at once. Register it for both orders of the pair, each with its fallback.
-class HullPlaneCreateFunc : public btCollisionAlgorithmCreateFunc {
- public:
-  explicit HullPlaneCreateFunc(btCollisionAlgorithmCreateFunc* fallback) : fallback_(fallback) {}
-  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
-                                                 const btCollisionObjectWrapper* body0,
-                                                 const btCollisionObjectWrapper* body1) override;
-
- private:
-  btCollisionAlgorithmCreateFunc* fallback_;
+  class CreateFunc;
+  struct Pair {
+    int type0, type1;
+    std::unique_ptr<CreateFunc> create;
+  };
+  std::vector<Pair> pairs_;
 };
 
 }  // namespace ge::sim::internal

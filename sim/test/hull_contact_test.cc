@@ -123,14 +123,7 @@ class DropWorld {
   DropWorld(const std::vector<std::unique_ptr<btConvexHullShape>>& hulls, bool ours) {
     world_.getDispatchInfo().m_enableSatConvex = true;
     config_.setPlaneConvexMultipointIterations();
-    if (ours) {
-      dispatcher_.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE,
-                                              CONVEX_HULL_SHAPE_PROXYTYPE, &hull_hull_);
-      dispatcher_.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE,
-                                              &hull_plane_);
-      dispatcher_.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
-                                              &plane_hull_);
-    }
+    if (ours) contacts_.Register(&dispatcher_);
     world_.setGravity(btVector3(0, 0, -9.81f));
     Add(&plane_, btTransform::getIdentity(), 0);
     for (int b = 0; b < 2; ++b) {
@@ -170,12 +163,7 @@ class DropWorld {
   }
 
   btDefaultCollisionConfiguration config_;
-  HullContactCreateFunc hull_hull_{config_.getCollisionAlgorithmCreateFunc(
-      CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
-  HullPlaneCreateFunc hull_plane_{
-      config_.getCollisionAlgorithmCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE)};
-  HullPlaneCreateFunc plane_hull_{
-      config_.getCollisionAlgorithmCreateFunc(STATIC_PLANE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)};
+  ContactAlgorithms contacts_{&config_};
   btCollisionDispatcher dispatcher_{&config_};
   btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;
