@@ -119,21 +119,49 @@ void CheckPcd(const std::string& path) {
   std::uint64_t width = 1, height = 1, points = 0;
   std::size_t points_line = 0;
   bool has_points = false;
+  // PCL's reader trusts these (a header without FIELDS crashed it): each is checked here.
+  std::size_t fields = 0, types = 0;
+  bool has_width = false, has_height = false;
   for (std::size_t i = 0; i < h.lines().size(); ++i) {
     const std::vector<std::string> w = Words(h.lines()[i]);
     if (w.empty()) continue;
-    if (w[0] == "SIZE" || w[0] == "COUNT") {
+    if (w[0] == "FIELDS" || w[0] == "COLUMNS") {
+      fields = w.size() - 1;
+    } else if (w[0] == "TYPE") {
+      types = w.size() - 1;
+    } else if (w[0] == "SIZE" || w[0] == "COUNT") {
       std::vector<std::uint64_t>& into = w[0] == "SIZE" ? sizes : counts;
       for (std::size_t k = 1; k < w.size(); ++k) into.push_back(h.Count(i, w, k, w[0]));
+      for (const std::uint64_t v : into) {
+        if (w[0] == "SIZE" && v != 1 && v != 2 && v != 4 && v != 8) {
+          h.Fail(i, "SIZE (" + std::to_string(v) + ") must be 1, 2, 4 or 8");
+        }
+        if (w[0] == "COUNT" && v == 0) h.Fail(i, "COUNT (0) must be at least 1");
+      }
     } else if (w[0] == "WIDTH") {
       width = h.Count(i, w, 1, "WIDTH");
+      has_width = true;
     } else if (w[0] == "HEIGHT") {
       height = h.Count(i, w, 1, "HEIGHT");
+      has_height = true;
     } else if (w[0] == "POINTS") {
       points = h.Count(i, w, 1, "POINTS");
       points_line = i;
       has_points = true;
     } else if (w[0] == "DATA") {
+      const auto per_field = [&](const char* key, std::size_t n, bool optional) {
+        if ((n == 0 && optional) || n == fields) return;
+        h.Fail(i, std::string("the header's ") + key + " gives " + std::to_string(n) +
+                      " entries for its " + std::to_string(fields) + " FIELDS");
+      };
+      if (fields == 0) h.Fail(i, "the header names no FIELDS before DATA");
+      per_field("SIZE", sizes.size(), false);
+      per_field("TYPE", types, false);
+      per_field("COUNT", counts.size(), true);
+      if (!has_width || !has_height) {
+        h.Fail(i, std::string("the header gives no ") + (has_width ? "HEIGHT" : "WIDTH") +
+                      " before DATA");
+      }
       const std::uint64_t claimed = has_points ? points : Times(width, height);
       const std::string field = has_points ? "POINTS" : "WIDTH x HEIGHT";
       const std::size_t line = has_points ? points_line : i;

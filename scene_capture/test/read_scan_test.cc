@@ -212,6 +212,13 @@ TEST(ReadCloudTest, CountsInTheHeaderAreCheckedAgainstTheLimitAndTheFile) {
        "short_ascii.pcd:10: POINTS (1000) needs at least 5999 bytes of data"},
       {"short_compressed.pcd", Fill(kPcdHeader, "10000000", "binary_compressed"), 600,
        "short_compressed.pcd:10: POINTS (10000000) needs at least 1200000 bytes of data"},
+      // The fuzzer's first finding: PCL's reader crashed on a header without FIELDS.
+      {"no_fields.pcd", "# .PCD v0.7\nPOINTS 3\nDATA ascii\n", 0,
+       "no_fields.pcd:3: the header names no FIELDS before DATA"},
+      {"sizes.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n", 0,
+       "sizes.pcd:6: the header's SIZE gives 2 entries for its 3 FIELDS"},
+      {"size3.pcd", "FIELDS x y z\nSIZE 4 3 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n", 0,
+       "size3.pcd:2: SIZE (3) must be 1, 2, 4 or 8"},
       {"short.ply", Fill(kPlyHeader, "60", "binary_little_endian"), 600,
        "short.ply:3: element vertex (60) needs at least 720 bytes of data, but the file holds "
        "600 after its header"},

@@ -310,7 +310,8 @@ Store::Impl::Layout Store::Impl::Inspect() const {
     rc = sqlite3_step(s.get());
     if (rc == SQLITE_ROW) rc = SQLITE_OK;
   }
-  if (rc == SQLITE_NOTADB) {
+  // The file the user named fails to read its own header: it is not a store of ours.
+  if (rc == SQLITE_NOTADB || rc == SQLITE_ERROR) {
     ThrowInputError({path_}, std::string("not a gripper-eval store: ") + sqlite3_errmsg(db_.get()));
   }
   Check(rc, "reading the store header");
