@@ -5,6 +5,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -29,8 +30,16 @@ struct Contacts : btDiscreteCollisionDetectorInterface::Result {
   std::vector<Contact> all;
 };
 
+// The number's bits: a signed zero or a NaN payload counts as a difference.
+std::uint32_t Bits(btScalar x) {
+  static_assert(sizeof(btScalar) == sizeof(std::uint32_t));
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  return bits;
+}
+
 bool SameBits(const btVector3& u, const btVector3& v) {
-  return std::memcmp(u.m_floats, v.m_floats, 3 * sizeof(btScalar)) == 0;
+  return Bits(u.x()) == Bits(v.x()) && Bits(u.y()) == Bits(v.y()) && Bits(u.z()) == Bits(v.z());
 }
 
 std::unique_ptr<btConvexHullShape> Hull(const std::vector<btVector3>& points) {
@@ -106,7 +115,7 @@ TEST(HullContactTest, FindsBulletsAxisAndContactsToTheBit) {
     for (size_t i = 0; i < ours.all.size(); ++i) {
       EXPECT_TRUE(SameBits(ours.all[i].normal, bullet.all[i].normal)) << "trial " << trial;
       EXPECT_TRUE(SameBits(ours.all[i].point, bullet.all[i].point)) << "trial " << trial;
-      EXPECT_EQ(std::memcmp(&ours.all[i].depth, &bullet.all[i].depth, sizeof(btScalar)), 0);
+      EXPECT_EQ(Bits(ours.all[i].depth), Bits(bullet.all[i].depth));
       ++edge_contacts;
     }
   }
