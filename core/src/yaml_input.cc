@@ -24,6 +24,15 @@ std::string Describe(const YAML::Node& value) {
   return text;
 }
 
+// A map's key as text. A key that is itself a list or a map (YAML allows `? [a, b]: 1`)
+// names no setting.
+std::string KeyText(const std::string& file, const std::string& prefix, const YAML::Node& key) {
+  if (!key.IsScalar()) {
+    ThrowInputError(LocationOf(file, key), prefix + "key (" + Describe(key) + ") must be a name");
+  }
+  return key.Scalar();
+}
+
 // Keys closer than this many edits to a known key are taken for typos of it.
 constexpr size_t kSuggestDistance = 3;
 
@@ -95,7 +104,7 @@ void MapReader::Fail(const std::string& given_key, const std::string& must) cons
   if (!value.IsDefined()) {
     // A required key that is missing is most often a typo of a key that is present.
     for (const auto& entry : node_) {
-      const std::string present = entry.first.as<std::string>();
+      const std::string present = KeyText(file_, prefix_, entry.first);
       if (known_.count(present)) continue;
       for (const std::string& form : {key, key + "_mm", key + "_deg"}) {
         if (EditDistance(present, form) < kSuggestDistance) {
@@ -241,7 +250,7 @@ Eigen::Isometry3d MapReader::Pose(const std::string& key) {
 
 void MapReader::Finish() const {
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyText(file_, prefix_, entry.first);
     if (known_.count(key)) continue;
     std::string message = "unknown key " + prefix_ + key;
     const std::string* best = nullptr;

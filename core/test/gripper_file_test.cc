@@ -82,6 +82,17 @@ TEST(GripperFileTest, UnknownKeyInsideTheJawIsReportedWithItsPath) {
                   "typo2.yaml:5:3: unknown key jaw.depht_mm (did you mean jaw.depth_mm?)")));
 }
 
+// A key that is a list (found by the object file's fuzzer: reporting it threw yaml-cpp's
+// bad conversion, an internal error) is the user's error, at the key.
+TEST(GripperFileTest, AKeyThatIsAListIsAnError) {
+  testing::TempDir dir;
+  const std::string path = dir.Write("list_key.yaml", std::string(kStandard) + "? [a, b]\n: 1\n");
+  EXPECT_THAT([&] { LoadGripperFile(path); },
+              ThrowsMessage<InputError>(HasSubstr("list_key.yaml:")));
+  EXPECT_THAT([&] { LoadGripperFile(path); },
+              ThrowsMessage<InputError>(HasSubstr("key ([a, b]) must be a name")));
+}
+
 TEST(GripperFileTest, CutoutDeeperThanTheJawIsRejected) {
   testing::TempDir dir;
   const std::string path = dir.Write("deep.yaml", R"(jaw:
