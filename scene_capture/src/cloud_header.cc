@@ -122,6 +122,7 @@ void CheckPcd(const std::string& path) {
   // PCL's reader trusts these (a header without FIELDS crashed it): each is checked here.
   std::size_t fields = 0, types = 0;
   bool has_width = false, has_height = false;
+  std::size_t width_line = 0;
   for (std::size_t i = 0; i < h.lines().size(); ++i) {
     const std::vector<std::string> w = Words(h.lines()[i]);
     if (w.empty()) continue;
@@ -141,6 +142,7 @@ void CheckPcd(const std::string& path) {
     } else if (w[0] == "WIDTH") {
       width = h.Count(i, w, 1, "WIDTH");
       has_width = true;
+      width_line = i;
     } else if (w[0] == "HEIGHT") {
       height = h.Count(i, w, 1, "HEIGHT");
       has_height = true;
@@ -166,7 +168,8 @@ void CheckPcd(const std::string& path) {
       const std::string field = has_points ? "POINTS" : "WIDTH x HEIGHT";
       const std::size_t line = has_points ? points_line : i;
       CheckPointCount(h, line, field, claimed);
-      CheckPointCount(h, line, field, Times(width, height));
+      // An organised cloud's grid too, whatever POINTS says.
+      CheckPointCount(h, width_line, "WIDTH x HEIGHT", Times(width, height));
       for (std::size_t k = 0; k < sizes.size(); ++k) {
         const std::uint64_t count = k < counts.size() ? counts[k] : 1;
         point_bytes = Plus(point_bytes, Times(sizes[k], count));

@@ -205,6 +205,10 @@ TEST(ReadCloudTest, CountsInTheHeaderAreCheckedAgainstTheLimitAndTheFile) {
       {"overflow.pcd", Fill(kPcdHeader, "99999999999999999999", "binary"), 12,
        "overflow.pcd:7: WIDTH (99999999999999999999) must be a whole number of at most "
        "18446744073709551615"},
+      {"grid.pcd",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 200000\nHEIGHT 1000\nPOINTS 1\nDATA "
+       "binary\n",
+       12, "grid.pcd:4: WIDTH x HEIGHT (200000000) must be at most 100000000"},
       {"short.pcd", Fill(kPcdHeader, "1000", "binary"), 600,
        "short.pcd:10: POINTS (1000) needs at least 12000 bytes of data, but the file holds 600 "
        "after its header"},
