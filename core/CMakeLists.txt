@@ -12,6 +12,7 @@ add_library(ge_core
   src/gripper.cc
   src/mesh.cc
   src/mesh_io.cc
+  src/file_header.cc
   src/mass_properties.cc
   src/yaml_input.cc
   src/object_model.cc

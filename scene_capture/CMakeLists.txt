@@ -1,7 +1,8 @@
 # PCL is compiled into two TUs only (read_scan.cc: io; pcl_stages.cc: filters, segmentation).
 add_library(ge_scene_capture
   src/read_scan.cc
-  src/cloud_header.cc
+  src/pcd.cc
+  src/image_header.cc
   src/pcl_stages.cc
   src/part_removal.cc
   src/capture.cc

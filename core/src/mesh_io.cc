@@ -5,13 +5,17 @@
 
 #include <array>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <vector>
 
 #include "ge/core/error.h"
+#include "ge/core/file_header.h"
 
 namespace ge {
 namespace {
@@ -144,6 +148,39 @@ int CapHoles(const std::map<Edge, EdgeUse>& edges, TriangleMesh* mesh) {
   return loops;
 }
 
+bool IsStl(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".stl";
+}
+
+// Checks what a mesh file's size and header say before Assimp reads it: its parsers trust
+// a PLY header (and hung on a malformed one) and a binary STL's triangle count.
+void CheckMeshFile(const std::string& path) {
+  const SourceLocation at{path};
+  const std::uint64_t bytes = std::filesystem::file_size(path);
+  if (bytes > kMaxMeshFileBytes) {
+    ThrowInputError(at, "the file's " + std::to_string(bytes) + " bytes are over the " +
+                            std::to_string(kMaxMeshFileBytes) + " a mesh file may have");
+  }
+  std::ifstream in(path, std::ios::binary);
+  char head[84] = {};
+  in.read(head, sizeof(head));
+  if (std::string(head, 4) == "ply\n" || std::string(head, 5) == "ply\r\n") {
+    const std::string what = "the most a mesh may hold";
+    CheckPlyHeader(path, {{"vertex", kMaxMeshTriangles, what}, {"face", kMaxMeshTriangles, what}});
+  } else if (IsStl(path) && in.gcount() == sizeof(head) && std::string(head, 5) != "solid") {
+    // A binary STL: 80 bytes, the count of triangles, then 50 bytes each.
+    std::uint32_t triangles = 0;
+    std::memcpy(&triangles, head + 80, 4);
+    if (triangles > kMaxMeshTriangles) {
+      ThrowInputError(at, "its binary STL header gives " + std::to_string(triangles) +
+                              " triangles; at most " + std::to_string(kMaxMeshTriangles) +
+                              " are read");
+    }
+  }
+}
+
 void FlipAll(TriangleMesh* mesh) {
   for (Eigen::Vector3i& f : mesh->triangles) std::swap(f[1], f[2]);
 }
@@ -204,6 +241,7 @@ TriangleMesh CleanMesh(const TriangleMesh& raw, double tolerance, HolePolicy hol
 TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, MeshReport* report) {
   const SourceLocation at{path};
   if (!std::filesystem::is_regular_file(path)) ThrowInputError(at, "mesh file not found");
+  CheckMeshFile(path);
   Assimp::Importer importer;
   // No vertex joining or normal generation here: Assimp's joiner compares normals too,
   // so we weld by position ourselves and derive normals from the winding.
@@ -228,6 +266,11 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, M
                                  base + static_cast<int>(face.mIndices[1]),
                                  base + static_cast<int>(face.mIndices[2]));
     }
+  }
+  if (raw.triangles.size() > kMaxMeshTriangles || raw.vertices.size() > kMaxMeshTriangles) {
+    ThrowInputError(at, "mesh holds " + std::to_string(raw.triangles.size()) + " triangles and " +
+                            std::to_string(raw.vertices.size()) + " vertices; at most " +
+                            std::to_string(kMaxMeshTriangles) + " of each are read");
   }
   MeshReport local;
   MeshReport& r = report ? *report : local;

@@ -208,5 +208,40 @@ TEST(MeshIoTest, EmptyAndMissingFilesNameThePath) {
               ThrowsMessage<InputError>(AllOf(HasSubstr("nope.stl"), HasSubstr("not found"))));
 }
 
+// What a file's header claims is checked before Assimp reads it: its PLY parser hung on the
+// first file below (found by the mesh_ply fuzzer), and it allocates for a header's counts.
+TEST(MeshIoTest, HeadersAreCheckedBeforeAssimpReadsThem) {
+  testing::TempDir dir;
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n";
+  std::string huge_stl(84, '\0');
+  const std::uint32_t triangles = 4'000'000'000u;
+  std::memcpy(&huge_stl[80], &triangles, 4);
+  const std::pair<std::string, std::string> cases[] = {
+      {dir.Write("hang.ply", ply + "element face 4\nproperty lis\nformat ascii 1.0\n"
+                                   "end_header\n3 0 1 3\n3 0 3 2\n"),
+       "hang.ply:6: 'property lis' is not a PLY header line here"},
+      {dir.Write("format.ply", ply + "format ascii 1.0\nend_header\n1 2 3\n"),
+       "format.ply:5: 'format ascii 1.0' is not a PLY header line here"},
+      {dir.Write("type.ply", ply + "property quad y\nend_header\n"),
+       "type.ply:5: 'quad' is not a PLY property type"},
+      {dir.Write("huge.ply", ply + "element face 9000000000\nproperty list uchar int v\n"
+                                   "end_header\n"),
+       "huge.ply:5: element face (9000000000) must be at most 5000000, the most a mesh may hold"},
+      {dir.Write("short.ply",
+                 "ply\nformat binary_little_endian 1.0\nelement vertex 100\n"
+                 "property float x\nend_header\n" +
+                     std::string(396, '\0')),
+       "short.ply:3: element vertex (100) needs at least 400 bytes of data, but the file holds "
+       "396"},
+      {dir.Write("huge.stl", huge_stl),
+       "huge.stl: its binary STL header gives 4000000000 triangles; at most 5000000 are read"},
+  };
+  for (const auto& [path, message] : cases) {
+    SCOPED_TRACE(path);
+    EXPECT_THAT([&] { LoadMesh(path, MeshLoadOptions{}, nullptr); },
+                ThrowsMessage<InputError>(HasSubstr(message)));
+  }
+}
+
 }  // namespace
 }  // namespace ge

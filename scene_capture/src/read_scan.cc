@@ -1,6 +1,5 @@
-// Scan readers: PCL's PCD and PLY readers, OpenCV's image readers.
+// Scan readers: our PCD reader, PCL's PLY reader, OpenCV's image readers.
 #include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
@@ -9,14 +8,15 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "cloud_header.h"
 #include "ge/core/error.h"
+#include "ge/core/file_header.h"
 #include "ge/scene_capture/scene_capture.h"
+#include "image_header.h"
+#include "pcd.h"
 #include "pcl_stages.h"
 
 namespace ge::scene {
@@ -39,16 +39,6 @@ std::string LowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
-}
-
-// PCL reads a PCD whose header was cut before its DATA line as an empty cloud: look for it.
-bool HasPcdDataLine(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  for (int i = 0; i < 64 && std::getline(in, line); ++i) {
-    if (line.rfind("DATA ", 0) == 0) return true;
-  }
-  return false;
 }
 
 std::string DescribeImageType(const cv::Mat& image) {
@@ -111,23 +101,17 @@ double ReadNumber(const std::uint8_t* point, const pcl::PCLPointField& field) {
 
 Scan ReadCloud(const std::string& path) {
   RequireFile(path);
-  internal::SilencePcl();
   const std::string ext = LowerExtension(path);
+  if (ext == ".pcd") return internal::ReadPcd(path);
+  if (ext != ".ply") Fail(path, "unknown cloud format '" + ext + "' (expected .pcd or .ply)");
+  internal::SilencePcl();
+  CheckPlyHeader(path, {{"vertex", internal::kMaxCloudPoints, "the points a cloud may hold"}});
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
   int status = -1;
   try {
-    if (ext == ".pcd") {
-      if (!HasPcdDataLine(path)) Fail(path, "not a PCD file, or its header is cut short");
-      internal::CheckCloudHeader(path, /*pcd=*/true);
-      status = pcl::io::loadPCDFile(path, blob, origin, orientation);
-    } else if (ext == ".ply") {
-      internal::CheckCloudHeader(path, /*pcd=*/false);
-      status = pcl::io::loadPLYFile(path, blob, origin, orientation);
-    } else {
-      Fail(path, "unknown cloud format '" + ext + "' (expected .pcd or .ply)");
-    }
+    status = pcl::io::loadPLYFile(path, blob, origin, orientation);
   } catch (const pcl::PCLException& e) {
     Fail(path, std::string("unreadable cloud: ") + e.what());
   }
@@ -172,6 +156,7 @@ Scan ReadDepthImage(const std::string& path, const CameraIntrinsics& k) {
     Fail(path, "the camera's focal lengths (fx " + std::to_string(k.fx) + ", fy " +
                    std::to_string(k.fy) + ") must be positive");
   }
+  internal::CheckImageHeader(path);
   // OpenCV 4 reads EXR only when this is set before its first use of the codec.
   setenv("OPENCV_IO_ENABLE_OPENEXR", "1", /*overwrite=*/0);
   cv::Mat image;

@@ -81,6 +81,10 @@ BinaryTreeHeader ValidateBinaryTree(const std::string& path, const std::string& 
   if (id != "OcTree") fail("tree type '" + id + "' is not OcTree");
   if (!(resolution > 0)) fail("resolution (" + std::to_string(resolution) + ") must be positive");
   if (!has_size) fail("the header has no node count ('size')");
+  if (size > kMaxMapNodes) {
+    fail("the header's size (" + std::to_string(size) + ") must be at most " +
+         std::to_string(kMaxMapNodes) + ", the nodes a map may hold");
+  }
   BinaryTreeHeader header{resolution, size, static_cast<std::size_t>(in.tellg())};
   if (size == 0) return header;
   std::size_t at = header.data_offset;
@@ -106,6 +110,11 @@ SceneMap SceneMap::Load(const std::string& path) {
   if (!fs::exists(path, ec)) throw InputError(path + ": no such file");
   if (fs::path(path).extension() != ".bt") {
     throw InputError(path + ": not a .bt file (an OctoMap binary tree is expected)");
+  }
+  const std::uint64_t file_bytes = fs::file_size(path, ec);
+  if (!ec && file_bytes > internal::kMaxMapFileBytes) {
+    throw InputError(path + ": its " + std::to_string(file_bytes) + " bytes are over the " +
+                     std::to_string(internal::kMaxMapFileBytes) + " a .bt file may have");
   }
   std::ifstream file(path, std::ios::binary);
   std::ostringstream buffer;

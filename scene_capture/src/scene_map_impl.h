@@ -25,6 +25,11 @@ struct VoxelCounts {
 };
 VoxelCounts CountVoxels(const octomap::OcTree& tree);
 
+/// The most nodes a .bt file may hold (OctoMap keeps some 24 bytes each, ~1.2 GB), and the
+/// largest .bt file read: at 2 bytes an inner node, the most nodes take some 100 MB.
+constexpr std::uint64_t kMaxMapNodes = 50'000'000;
+constexpr std::uint64_t kMaxMapFileBytes = 2 * kMaxMapNodes + (1u << 20);
+
 /// What the header of a .bt file says, and where its node data starts.
 struct BinaryTreeHeader {
   double resolution{0};

@@ -4,6 +4,7 @@
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "ge/core/error.h"
 #include "ge/scene_capture/scene_capture.h"
+#include "image_header.h"
 #include "test_scenes.h"
 
 namespace ge::scene {
@@ -237,6 +239,108 @@ TEST(ReadCloudTest, CountsInTheHeaderAreCheckedAgainstTheLimitAndTheFile) {
   EXPECT_EQ(ReadCloud(fits).points.size(), 50u);
 }
 
+// Our PCD reader gives what PCL's does, to the bit: on every real PCD we have, and on clouds
+// PCL writes in each format with fields of several types around x y z.
+TEST(ReadCloudTest, PcdReadsAsPclReadsIt) {
+  const std::string dir = testing::FreshDir("pcd_as_pcl");
+  pcl::PointCloud<pcl::PointXYZRGBNormal> rich;
+  for (int i = 0; i < 300; ++i) {
+    pcl::PointXYZRGBNormal p;
+    p.x = 0.37f * std::sin(0.1f * i);
+    p.y = i % 17 == 0 ? std::numeric_limits<float>::quiet_NaN() : 1e-3f * i;
+    p.z = 2.0f + 1e-7f * i;
+    p.rgba = 0x01020304u * static_cast<std::uint32_t>(i);
+    p.normal_x = 0.5f;
+    p.curvature = 0.25f * i;
+    rich.push_back(p);
+  }
+  rich.width = 30;
+  rich.height = 10;
+  rich.sensor_origin_ = Eigen::Vector4f(0.5f, -0.25f, 1.0f, 0.0f);
+  rich.sensor_orientation_ = Eigen::Quaternionf(0.3f, 0.4f, -0.5f, 0.7f);
+  ASSERT_EQ(pcl::io::savePCDFileASCII(dir + "/a.pcd", rich), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinary(dir + "/b.pcd", rich), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(dir + "/c.pcd", rich), 0);
+  std::vector<std::string> paths = {dir + "/a.pcd", dir + "/b.pcd", dir + "/c.pcd"};
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(
+           std::filesystem::path(testing::RealScanPath()).parent_path().parent_path())) {
+    if (entry.path().extension() == ".pcd") paths.push_back(entry.path().string());
+  }
+  ASSERT_GE(paths.size(), 8u);
+  for (const std::string& path : paths) {
+    SCOPED_TRACE(path);
+    pcl::PointCloud<pcl::PointXYZ> theirs;
+    ASSERT_EQ(pcl::io::loadPCDFile(path, theirs), 0);
+    const Scan ours = ReadCloud(path);
+    ASSERT_EQ(ours.points.size(), theirs.size());
+    for (std::size_t i = 0; i < theirs.size(); ++i) {
+      const Eigen::Vector3d p = theirs[i].getVector3fMap().cast<double>();
+      for (int axis = 0; axis < 3; ++axis) {
+        if (std::isnan(p[axis])) {
+          ASSERT_TRUE(std::isnan(ours.points[i][axis])) << i;
+        } else {
+          ASSERT_EQ(ours.points[i][axis], p[axis]) << i;
+        }
+      }
+    }
+    const Eigen::Matrix3d R =
+        theirs.sensor_orientation_.cast<double>().normalized().toRotationMatrix();
+    EXPECT_EQ(ours.X_AS.linear(), R);
+    EXPECT_EQ(ours.X_AS.translation(), theirs.sensor_origin_.head<3>().cast<double>());
+  }
+}
+
+// Files PCL's reader crashed on or misread, and the message each now gives.
+TEST(ReadCloudTest, MalformedPcdIsNamedAtItsLine) {
+  const std::string dir = testing::FreshDir("pcd_malformed");
+  const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\n";
+  // The real scan's compressed data, one byte of it changed.
+  std::ifstream real(testing::RealScanPath(), std::ios::binary);
+  std::string scan((std::istreambuf_iterator<char>(real)), std::istreambuf_iterator<char>());
+  const std::size_t data = scan.find("DATA binary_compressed\n") + 23;
+  std::string damaged = scan;  // its packed size said to be 1000 bytes: they end mid-stream
+  const std::uint32_t packed = 1000;
+  damaged.replace(data, 4, reinterpret_cast<const char*>(&packed), 4);
+  const std::string short_lzf = scan.substr(0, data + 8 + 60000);
+  struct Case {
+    std::string file, text, message;
+  };
+  const std::vector<Case> cases = {
+      // The fuzzer's crash: a header cut inside a line, binary bytes, then a whole header.
+      {"garbled.pcd",
+       "# .PCD v0.7\nVERSION 0.7\nFI@\xf6Z\xbe\xb1\n" + head + "DATA ascii\n1 2 3\n4 5 6\n",
+       "garbled.pcd:3: 'FI@?Z?"
+       "?' is not a PCD header line"},
+      {"twice.pcd", head + "WIDTH 2\nDATA ascii\n1 2 3\n4 5 6\n",
+       "twice.pcd:6: the header gives WIDTH twice"},
+      {"points.pcd", head + "POINTS 3\nDATA ascii\n1 2 3\n4 5 6\n7 8 9\n",
+       "points.pcd:6: POINTS (3) differs from WIDTH x HEIGHT (2)"},
+      {"format.pcd", head + "DATA text\n", "format.pcd:6: DATA (text) must be ascii, binary or"},
+      {"type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\nWIDTH 2\nHEIGHT 1\nDATA ascii\n",
+       "type.pcd:3: TYPE (Q) must be I, U or F"},
+      {"half.pcd", "FIELDS x y z\nSIZE 4 2 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n",
+       "half.pcd: the cloud's 'y' field (TYPE F, SIZE 2) is not a number"},
+      {"viewpoint.pcd", head + "VIEWPOINT 0 0 0 0 0 0 0\nDATA ascii\n1 2 3\n4 5 6\n",
+       "viewpoint.pcd:6: VIEWPOINT (0 0 0 0 0 0 0) must be 7 finite numbers"},
+      {"values.pcd", head + "DATA ascii\n10 20 30\n40 50\n", "values.pcd:8: a point of 2 values"},
+      {"word.pcd", head + "DATA ascii\n1 2 3\n4 5 six\n",
+       "word.pcd:8: 'six' is not a value of field z (TYPE F, SIZE 4)"},
+      {"range.pcd",
+       "FIELDS x y z\nSIZE 4 4 1\nTYPE F F U\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 256\n",
+       "range.pcd:7: '256' is not a value of field z (TYPE U, SIZE 1)"},
+      {"lines.pcd", head + "DATA ascii\n10 20 30\n\n\n\n",
+       "lines.pcd: holds 1 of the 2 points its header gives: it is truncated"},
+      {"damaged.pcd", damaged, "damaged.pcd: its compressed data is damaged"},
+      {"short_lzf.pcd", short_lzf, "short_lzf.pcd: its compressed data of"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir + "/" + c.file;
+    std::ofstream(path, std::ios::binary) << c.text;
+    SCOPED_TRACE(c.file);
+    EXPECT_THAT([&] { ReadCloud(path); }, ThrowsMessage<InputError>(HasSubstr(c.message)));
+  }
+}
+
 // A 4 x 3 image: the pixel values and where they must land.
 constexpr CameraIntrinsics kTinyCamera{100, 200, 1.5, 1.0};
 
@@ -290,6 +394,48 @@ TEST(ReadDepthImageTest, UnreadableAndMissingImages) {
               ThrowsMessage<InputError>(HasSubstr("junk.png: unreadable image")));
   EXPECT_THAT([&] { ReadDepthImage(dir + "/none.png", kTinyCamera); },
               ThrowsMessage<InputError>(HasSubstr("none.png: no such file")));
+}
+
+// Each format's header gives its size before OpenCV reads it: a header claiming too many
+// pixels is refused before anything is allocated.
+TEST(ReadDepthImageTest, ThePixelsTheHeaderGivesAreCheckedFirst) {
+  const std::string dir = testing::FreshDir("depth_header");
+  setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0);
+  ASSERT_TRUE(cv::imwrite(dir + "/d.png", cv::Mat(3, 4, CV_16UC1, cv::Scalar(7))));
+  ASSERT_TRUE(cv::imwrite(dir + "/d.tiff", cv::Mat(3, 4, CV_32FC1, cv::Scalar(1))));
+  ASSERT_TRUE(cv::imwrite(dir + "/d.exr", cv::Mat(3, 4, CV_32FC1, cv::Scalar(1))));
+  for (const char* name : {"/d.png", "/d.tiff", "/d.exr"}) {
+    SCOPED_TRACE(name);
+    const std::optional<internal::ImageSize> size = internal::ReadImageSize(dir + name);
+    ASSERT_TRUE(size.has_value());
+    EXPECT_EQ(size->width, 4u);
+    EXPECT_EQ(size->height, 3u);
+  }
+  const std::string kinect = GE_SOURCE_DIR
+      "/../shared/data/recorded/kinect_box_laptop/frame_20121214T142255.814212_depth.tiff";
+  ASSERT_TRUE(internal::ReadImageSize(kinect).has_value());
+  EXPECT_EQ(internal::ReadImageSize(kinect)->width, 640u);
+  EXPECT_EQ(internal::ReadImageSize(kinect)->height, 480u);
+
+  const auto le32 = [](std::uint32_t v) { return std::string(reinterpret_cast<char*>(&v), 4); };
+  std::string png = "\x89PNG\r\n\x1a\n" + std::string(4, '\0') + "IHDR";
+  png += std::string("\x00\x01\x86\xa0", 4) + std::string("\x00\x01\x86\xa0", 4);  // 100000
+  const std::string tiff = std::string("II*\0", 4) + le32(8) + std::string("\x02\x00", 2) +
+                           std::string("\x00\x01\x04\x00", 4) + le32(1) + le32(100000) +
+                           std::string("\x01\x01\x04\x00", 4) + le32(1) + le32(100000);
+  const std::string exr = std::string("\x76\x2f\x31\x01", 4) + le32(2) +
+                          std::string("dataWindow\0box2i\0", 17) + le32(16) + le32(0) + le32(0) +
+                          le32(99999) + le32(99999) + std::string(1, '\0');
+  for (const auto& [name, bytes] : {std::pair<std::string, std::string>("/huge.png", png),
+                                    {"/huge.tiff", tiff},
+                                    {"/huge.exr", exr}}) {
+    SCOPED_TRACE(name);
+    std::ofstream(dir + name, std::ios::binary) << bytes;
+    EXPECT_THAT([&] { ReadDepthImage(dir + name, kTinyCamera); },
+                ThrowsMessage<InputError>(HasSubstr(
+                    name + ": its header gives 100000 x 100000 pixels (10000000000); a depth "
+                           "image may have at most 100000000")));
+  }
 }
 
 TEST(ReadScanTest, DepthWithIntrinsicsAndGivenPose) {

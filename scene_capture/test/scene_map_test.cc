@@ -107,6 +107,14 @@ TEST(SceneMapTest, LoadRejectsBadFiles) {
                 ThrowsMessage<InputError>(
                     AllOf(HasSubstr(path + ": "), HasSubstr("truncated or corrupt node data"))));
   }
+  std::string huge = good;
+  const std::size_t size_line = huge.find("size ");
+  huge.replace(size_line, huge.find('\n', size_line) - size_line, "size 60000000");
+  std::ofstream(dir + "/huge.bt", std::ios::binary) << huge;
+  EXPECT_THAT([&] { SceneMap::Load(dir + "/huge.bt"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "huge.bt: the header's size (60000000) must be at most 50000000, the nodes a "
+                  "map may hold")));
   // Extra bytes flipped into "has children" codes go too deep or too long.
   std::string corrupt = good;
   for (std::size_t i = data; i < corrupt.size(); ++i) corrupt[i] = static_cast<char>(0xff);

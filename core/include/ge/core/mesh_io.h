@@ -1,11 +1,18 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "ge/core/error.h"
 #include "ge/core/mesh.h"
 
 namespace ge {
+
+/// The most triangles (and vertices) a mesh file may hold: more is refused with the file and
+/// the figure, before a reader allocates for them where the file's header gives the count.
+constexpr std::uint64_t kMaxMeshTriangles = 5'000'000;
+/// The largest mesh file read (an ASCII STL of kMaxMeshTriangles is some 1.3 GB).
+constexpr std::uint64_t kMaxMeshFileBytes = 2'000'000'000;
 
 struct MeshLoadOptions {
   double scale{1.0};                     // file units to metres (0.001 for a file in mm)
