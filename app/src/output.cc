@@ -1,5 +1,7 @@
 #include "output.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 #include "ge/core/error.h"
@@ -25,10 +27,18 @@ void PrepareOutputDir(const std::filesystem::path& dir, const std::string& marke
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    // A full disk or a file size limit is the user's to mend; the file is left unwritten.
+    if (!out) {
+      const int error = errno;
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      ThrowInputError({path.string()}, std::string("cannot be written: ") +
+                                           (error ? std::strerror(error) : "the write failed"));
+    }
   }
   std::filesystem::rename(tmp, path);
 }

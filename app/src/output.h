@@ -10,7 +10,8 @@ namespace ge::app {
 /// (`marker`), and clears the leftovers of an interrupted run. Throws InputError.
 void PrepareOutputDir(const std::filesystem::path& dir, const std::string& marker);
 
-/// Writes the file whole or not at all: a temporary beside it, then a rename.
+/// Writes the file whole or not at all: a temporary beside it, then a rename. A write that
+/// fails (a full disk) throws InputError naming the file and the reason.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace ge::app

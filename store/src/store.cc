@@ -239,7 +239,8 @@ class Store::Impl {
 
   const std::string& path() const { return path_; }
 
-  // A damaged file or a full disk is the user's to mend (exit 2); any other failure is ours.
+  // A damaged file, a full disk or a file the system will not let us read or write (a file
+  // size limit, a permission) is the user's to mend (exit 2); any other failure is ours.
   [[noreturn]] void Fail(std::string_view doing) const {
     const std::string what = std::string(doing) + ": " + sqlite3_errmsg(db_.get());
     switch (sqlite3_errcode(db_.get())) {
@@ -248,6 +249,14 @@ class Store::Impl {
         ThrowInputError({path_}, "the store is damaged (" + what + ")");
       case SQLITE_FULL:
         ThrowInputError({path_}, "the disk is full (" + what + ")");
+      case SQLITE_IOERR:
+      case SQLITE_CANTOPEN:
+      case SQLITE_READONLY:
+      case SQLITE_PERM: {
+        const int error = sqlite3_system_errno(db_.get());
+        ThrowInputError({path_}, "the store cannot be written or read (" + what +
+                                     (error ? std::string(": ") + std::strerror(error) : "") + ")");
+      }
       default:
         throw std::runtime_error(path_ + ": " + what);
     }
