@@ -10,12 +10,12 @@ namespace ge::app {
 
 void PrepareOutputDir(const std::filesystem::path& dir, const std::string& marker) {
   std::error_code ec;
-  if (std::filesystem::exists(dir / marker)) {
+  if (std::filesystem::exists(dir / marker, ec)) {
     ThrowInputError({dir.string()}, "--out already holds a finished run (" + marker +
                                         "); choose another folder or remove it");
   }
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
+  if (ec || !std::filesystem::is_directory(dir, ec)) {
     ThrowInputError({dir.string()}, "--out cannot be created: " + ec.message());
   }
   // A run that died before its marker was written left a store that we start afresh.

@@ -44,7 +44,7 @@ fs::path MakeOutputDir(const std::string& out) {
   fs::path dir(out);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
+  if (ec || !fs::is_directory(dir, ec)) {
     ThrowInputError({out}, "--out cannot be created: " + ec.message());
   }
   return dir;

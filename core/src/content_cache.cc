@@ -98,7 +98,7 @@ void ContentCache::WriteFile(std::uint64_t key,
   if (!enabled()) return;
   std::error_code ec;
   fs::create_directories(folder_, ec);
-  if (!fs::is_directory(folder_)) {
+  if (ec || !fs::is_directory(folder_, ec)) {
     throw InputError("cache_dir (" + folder_ + ") could not be created: " + ec.message());
   }
   const fs::path file = PathOf(key);

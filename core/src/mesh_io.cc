@@ -158,7 +158,8 @@ bool IsStl(const std::string& path) {
 // a PLY header (and hung on a malformed one) and a binary STL's triangle count.
 void CheckMeshFile(const std::string& path) {
   const SourceLocation at{path};
-  const std::uint64_t bytes = std::filesystem::file_size(path);
+  std::error_code ec;
+  const std::uint64_t bytes = std::filesystem::file_size(path, ec);
   if (bytes > kMaxMeshFileBytes) {
     ThrowInputError(at, "the file's " + std::to_string(bytes) + " bytes are over the " +
                             std::to_string(kMaxMeshFileBytes) + " a mesh file may have");
@@ -240,7 +241,8 @@ TriangleMesh CleanMesh(const TriangleMesh& raw, double tolerance, HolePolicy hol
 
 TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, MeshReport* report) {
   const SourceLocation at{path};
-  if (!std::filesystem::is_regular_file(path)) ThrowInputError(at, "mesh file not found");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowInputError(at, "mesh file not found");
   CheckMeshFile(path);
   Assimp::Importer importer;
   // No vertex joining or normal generation here: Assimp's joiner compares normals too,

@@ -22,7 +22,8 @@ std::vector<std::string> Expand(const std::string& file, const YAML::Node& entry
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
   const std::string pattern = (dir / entry.Scalar()).lexically_normal().string();
   if (pattern.find_first_of("*?[") == std::string::npos) {
-    if (!std::filesystem::is_regular_file(pattern)) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(pattern, ec)) {
       ThrowInputError(LocationOf(file, entry), where + " (" + entry.Scalar() +
                                                    ") must name an existing file (looked for " +
                                                    pattern + ")");

@@ -17,7 +17,8 @@ using internal::ReadParamsMap;
 std::string ExistingFile(MapReader& in, const std::string& key, const std::string& what) {
   const std::filesystem::path dir = std::filesystem::path(in.file()).parent_path();
   const std::string file = (dir / in.String(key, std::nullopt)).lexically_normal().string();
-  in.Require(std::filesystem::is_regular_file(file), key,
+  std::error_code ec;  // a name the system refuses (too long) is no file either
+  in.Require(std::filesystem::is_regular_file(file, ec), key,
              "name an existing " + what + " (looked for " + file + ")");
   return file;
 }

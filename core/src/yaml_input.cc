@@ -55,7 +55,8 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 }  // namespace
 
 YAML::Node LoadYamlFile(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) ThrowInputError({path}, "file not found");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowInputError({path}, "file not found");
   try {
     YAML::Node root = YAML::LoadFile(path);
     if (!root.IsMap()) ThrowInputError({path, 1, 1}, "the file must be a YAML mapping of keys");

@@ -66,6 +66,16 @@ TEST_F(TaskSpecTest, MissingObjectFileNamesTheKey) {
                                               HasSubstr("existing object file"))));
 }
 
+// A name the file system refuses outright (longer than a path may be) is a missing file,
+// not the filesystem_error it threw (found by the task file's fuzzer).
+TEST_F(TaskSpecTest, AFileNameTooLongForTheSystemIsAMissingFile) {
+  const std::string name(5000, 'a');
+  EXPECT_THAT([&] { LoadTaskFile(Task("object: " + name + "\n")); },
+              ThrowsMessage<InputError>(HasSubstr("task.yaml:1:9: object (" + name + ")")));
+  EXPECT_THAT([&] { LoadTaskFile(dir_.Path(name)); },
+              ThrowsMessage<InputError>(HasSubstr("file not found")));
+}
+
 TEST_F(TaskSpecTest, ImpossibleValuesAreRejected) {
   const std::string zero_n = Task("object: parts/cap.yaml\nsampling: {n: 0}\n");
   EXPECT_THAT([&] { LoadTaskFile(zero_n); },

@@ -480,9 +480,10 @@ std::string FileUri(const std::string& path, const char* mode) {
 // create in a read-only folder. With one (its writer was killed, or still runs), the log is
 // read as usual, which needs the folder writable.
 std::string ReadOnlyUri(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) ThrowInputError({path}, "no such store");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowInputError({path}, "no such store");
   const std::string wal = path + "-wal";
-  if (!std::filesystem::exists(wal)) return FileUri(path, "ro") + "&immutable=1";
+  if (!std::filesystem::exists(wal, ec)) return FileUri(path, "ro") + "&immutable=1";
   const std::string folder = std::filesystem::absolute(path).parent_path().string();
   if (access(folder.c_str(), W_OK) != 0) {
     ThrowInputError({path}, "its write-ahead log " + wal +
