@@ -116,7 +116,11 @@ std::uint64_t AsciiBytes(std::uint64_t values) { return values == 0 ? 0 : Times(
 
 void CheckPlyHeader(const std::string& path, const std::vector<PlyLimit>& limits) {
   const TextHeader h(path, "end_header");
-  if (!h.complete()) return;  // the reader says what is wrong
+  if (!h.complete()) {  // Assimp's parser hung on such a file
+    ThrowInputError({path}, "the PLY header has no end_header line (in its first " +
+                                std::to_string(kMaxHeaderLines) +
+                                " lines): the file is cut short, or not PLY");
+  }
   bool binary = false;
   bool has_format = false;
   struct Element {
