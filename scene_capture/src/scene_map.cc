@@ -20,7 +20,7 @@ constexpr int kTreeDepth = 16;
 // 2-bit child codes (01 occupied leaf, 10 free leaf, 11 inner node, 00 none), then the
 // inner children in order. Counts the nodes; false when the bytes run out or go too deep.
 bool WalkNode(const std::string& bytes, std::size_t* at, int depth, std::uint64_t* nodes) {
-  if (*at + 2 > bytes.size()) return false;
+  if (*at > bytes.size() || bytes.size() - *at < 2) return false;
   const auto low = static_cast<unsigned char>(bytes[*at]);
   const auto high = static_cast<unsigned char>(bytes[*at + 1]);
   *at += 2;
@@ -71,7 +71,7 @@ BinaryTreeHeader ValidateBinaryTree(const std::string& path, const std::string& 
       has_size = static_cast<bool>(fields >> size);
     } else if (key == "res") {
       fields >> resolution;
-    } else if (key == "data") {
+    } else if (key == "data" && line == "data") {
       has_data = true;
     } else {
       fail("unknown header line '" + line + "'");
@@ -85,7 +85,10 @@ BinaryTreeHeader ValidateBinaryTree(const std::string& path, const std::string& 
     fail("the header's size (" + std::to_string(size) + ") must be at most " +
          std::to_string(kMaxMapNodes) + ", the nodes a map may hold");
   }
-  BinaryTreeHeader header{resolution, size, static_cast<std::size_t>(in.tellg())};
+  // No byte after the data line: tellg() is -1 at the end of the stream.
+  const std::streamoff data_offset = in.tellg();
+  BinaryTreeHeader header{resolution, size,
+                          data_offset < 0 ? bytes.size() : static_cast<std::size_t>(data_offset)};
   if (size == 0) return header;
   std::size_t at = header.data_offset;
   std::uint64_t nodes = 1;  // the root

@@ -107,6 +107,15 @@ TEST(SceneMapTest, LoadRejectsBadFiles) {
                 ThrowsMessage<InputError>(
                     AllOf(HasSubstr(path + ": "), HasSubstr("truncated or corrupt node data"))));
   }
+  // The data line last, with nothing after it (an index of -1 into the bytes, found by the
+  // .bt fuzzer), or with more on it than 'data'.
+  const std::string header = good.substr(0, data - 1);
+  std::ofstream(dir + "/ends.bt", std::ios::binary) << header;
+  EXPECT_THAT([&] { SceneMap::Load(dir + "/ends.bt"); },
+              ThrowsMessage<InputError>(HasSubstr("ends.bt: truncated or corrupt node data")));
+  std::ofstream(dir + "/more.bt", std::ios::binary) << header << "\x0b\xff\n" << good.substr(data);
+  EXPECT_THAT([&] { SceneMap::Load(dir + "/more.bt"); },
+              ThrowsMessage<InputError>(HasSubstr("more.bt: unknown header line 'data")));
   std::string huge = good;
   const std::size_t size_line = huge.find("size ");
   huge.replace(size_line, huge.find('\n', size_line) - size_line, "size 60000000");
