@@ -5,6 +5,7 @@ target_link_libraries(ge_e2e_test PRIVATE ge::pipeline ge::store ge::collision g
 target_include_directories(ge_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)
 target_compile_definitions(ge_e2e_test PRIVATE GE_BINARY="$<TARGET_FILE:gripper-eval>")
 add_dependencies(ge_e2e_test gripper-eval)
+add_subdirectory(conformance)
 add_test(NAME header_dependencies COMMAND ${PROJECT_SOURCE_DIR}/tests/check_header_deps.sh)
 # A real one-node Slurm cluster on loopback runs the study as a job array (needs root and
 # the slurm-wlm and munge packages, which scripts/setup installs).

@@ -26,10 +26,35 @@ Eigen::Isometry3d FromBt(const btTransform& T) {
   return X;
 }
 
-std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) {
-  auto shape = std::make_unique<btBoxShape>(ToBt(half));
+std::unique_ptr<btConvexHullShape> MakeHull(const std::vector<Eigen::Vector3d>& points,
+                                            double margin) {
+  auto shape = std::make_unique<btConvexHullShape>();
+  for (const Eigen::Vector3d& point : points) shape->addPoint(ToBt(point), false);
+  // The margin first: the cached bounds include the margin of the moment, and with
+  // Bullet's 4 cm default every piece's bounds were 4 cm too wide (two neighbouring Dolts
+  // then tested nearly all of their 115 x 115 piece pairs every step).
   shape->setMargin(margin);
+  shape->recalcLocalAabb();
+  // Polyhedral features give whole contact patches instead of single points.
+  shape->initializePolyhedralFeatures();
   return shape;
+}
+
+namespace {
+
+std::vector<Eigen::Vector3d> BoxCorners(const Eigen::Vector3d& half) {
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i) {
+    corners.emplace_back((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
+                         (i & 4) ? half.z() : -half.z());
+  }
+  return corners;
+}
+
+}  // namespace
+
+std::unique_ptr<btConvexHullShape> MakeBoxHull(const Eigen::Vector3d& half) {
+  return MakeHull(BoxCorners(half), 0.0);
 }
 
 std::unique_ptr<btCompoundShape> MakeCompound(
@@ -38,15 +63,7 @@ std::unique_ptr<btCompoundShape> MakeCompound(
   auto compound =
       std::make_unique<FixedThresholdCompound>(p.contact_threshold, static_cast<int>(hulls.size()));
   for (const std::vector<Eigen::Vector3d>& hull : hulls) {
-    auto shape = std::make_unique<btConvexHullShape>();
-    for (const Eigen::Vector3d& point : hull) shape->addPoint(ToBt(point), false);
-    // The margin first: the cached bounds include the margin of the moment, and with
-    // Bullet's 4 cm default every piece's bounds were 4 cm too wide (two neighbouring Dolts
-    // then tested nearly all of their 115 x 115 piece pairs every step).
-    shape->setMargin(margin);
-    shape->recalcLocalAabb();
-    // Polyhedral features give whole contact patches instead of single points.
-    shape->initializePolyhedralFeatures();
+    std::unique_ptr<btConvexHullShape> shape = MakeHull(hull, margin);
     btTransform identity;
     identity.setIdentity();
     compound->addChildShape(identity, shape.get());
@@ -79,13 +96,7 @@ WorkspaceShapes::WorkspaceShapes(const SimModel::Data& m) {
 btCollisionShape* WorkspaceShapes::AddBoxHull(const Eigen::Vector3d& half, const SimParams& p) {
   // At full size, as every other hull: two hulls meet at their faces (the polyhedral
   // clipping adds no margin), so jaws of every shape close on a part where it is.
-  const Eigen::Vector3d& h = half;
-  std::vector<Eigen::Vector3d> corners;
-  for (int i = 0; i < 8; ++i) {
-    corners.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
-                         (i & 4) ? h.z() : -h.z());
-  }
-  std::unique_ptr<btCompoundShape> shape = MakeCompound({corners}, p, 0.0, &owned_);
+  std::unique_ptr<btCompoundShape> shape = MakeCompound({BoxCorners(half)}, p, 0.0, &owned_);
   btCollisionShape* out = shape.get();
   owned_.push_back(std::move(shape));
   return out;
@@ -103,7 +114,7 @@ void WorkspaceShapes::AddEnvironment(const SimModel::Data& m) {
               btTransform::getIdentity());
   }
   for (const Box& box : m.environment.boxes) {
-    AddStatic(MakeBox(0.5 * box.size, margin), ToBt(box.X_WB));
+    AddStatic(MakeBoxHull(0.5 * box.size), ToBt(box.X_WB));
   }
   for (const StaticMesh& mesh : m.environment.meshes) {
     // Bullet keeps pointers into the index and vertex arrays of the interface.
@@ -124,7 +135,7 @@ void WorkspaceShapes::AddEnvironment(const SimModel::Data& m) {
   auto map = std::make_unique<FixedThresholdCompound>(m.params.contact_threshold,
                                                       static_cast<int>(m.map_boxes.size()));
   for (const Eigen::AlignedBox3d& box : m.map_boxes) {
-    auto child = MakeBox(0.5 * box.sizes(), margin);
+    auto child = MakeBoxHull(0.5 * box.sizes());
     map->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(box.center())), child.get());
     owned_.push_back(std::move(child));
   }

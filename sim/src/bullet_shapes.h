@@ -30,8 +30,15 @@ class FixedThresholdCompound : public btCompoundShape {
   btScalar threshold_;
 };
 
-// A btBoxShape of half extents `half` (m): the static boxes of the environment and the map.
-std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin);
+// A convex hull of `points` with polyhedral features, its bounds computed at `margin`.
+std::unique_ptr<btConvexHullShape> MakeHull(const std::vector<Eigen::Vector3d>& points,
+                                            double margin);
+
+// The hull of a box of half extents `half` (m), at full size and without margin, as for
+// every box of the world: jaws, base, the environment's boxes and the map's voxels. Bullet's
+// btBoxShape lost contacts with a hull once it was 1 mm deep into a box under 10 mm (GJK
+// and EPA on its margin), so the jaws passed through a scanned map's voxels unseen.
+std::unique_ptr<btConvexHullShape> MakeBoxHull(const Eigen::Vector3d& half);
 
 // Convex hulls with polyhedral features as one compound; the hulls go to `owned`.
 std::unique_ptr<btCompoundShape> MakeCompound(

@@ -124,6 +124,11 @@ void EpisodeWorld::AddGripper(const SimModel::Data& m, const WorkspaceShapes& sh
   const GripperDesign& g = m.gripper;
   base = Add(shapes.base(), ToBt(X_WGpre), 0, btVector3(0, 0, 0), g.friction);
   base->setCollisionFlags(base->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  // Bullet files a body of no mass with the static ones, which it never pairs with each
+  // other: the base then passed through the table and the map unseen. As a kinematic body it
+  // meets everything, so a base that hits a fixed obstacle is flagged as the jaws are.
+  world.removeRigidBody(base);
+  world.addRigidBody(base, btBroadphaseProxy::KinematicFilter, btBroadphaseProxy::AllFilter);
   // The guides hold a jaw's orientation exactly: a zero inertia tells Bullet the jaws cannot
   // turn by themselves (the soft angular rows of the slider let contact torques twist light
   // jaws and loosen the grip); they turn only with the base, on a turning approach.
