@@ -33,6 +33,10 @@ include(cmake/Dependencies.cmake)
 set(GE_SANITIZE "" CACHE STRING "Sanitizers: address,undefined or thread (empty: none)")
 if(GE_SANITIZE)
   add_compile_options(-fsanitize=${GE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Under ASan, Eigen stops trusting malloc's 16-byte alignment and frees with its own
+  # scheme; the system's PCL was built trusting it. Keep one scheme, or a cloud that PCL
+  # allocated is freed by our code at the wrong address.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=${GE_SANITIZE})
 endif()
 # The libFuzzer targets in fuzz/ (clang only); every library then carries the fuzzer's
