@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "ge/core/process_pool.h"
+
 namespace ge::app {
 
 std::string FormatDuration(double seconds) {
@@ -138,7 +140,10 @@ void ProgressDisplay::Loop() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!wake_.wait_for(lock, period_, [this] { return closing_; })) {
     lock.unlock();
-    Print(false);
+    {
+      const std::lock_guard<std::mutex> hold(ForkLock());
+      Print(false);
+    }
     lock.lock();
   }
   lock.unlock();

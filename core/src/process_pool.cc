@@ -144,7 +144,11 @@ class Workers {
     const pid_t parent = getpid();
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot open a worker's pipe");
-    const pid_t pid = fork();
+    pid_t pid = 0;
+    {
+      const std::lock_guard<std::mutex> hold(ForkLock());
+      pid = fork();
+    }
     if (pid < 0) {
       close(fds[0]);
       close(fds[1]);
@@ -265,3 +269,12 @@ void ForkedFor(std::int64_t begin, std::int64_t end, int workers, std::size_t re
 }
 
 }  // namespace ge::internal
+
+namespace ge {
+
+std::mutex& ForkLock() {
+  static std::mutex lock;
+  return lock;
+}
+
+}  // namespace ge

@@ -1,12 +1,11 @@
 #include "episode_writer.h"
 
+#include "ge/core/process_pool.h"
 #include "ge/store/store.h"
 
 namespace ge::pipeline::internal {
 
-EpisodeWriter::EpisodeWriter(store::Store* store, std::int64_t run) : store_(store), run_(run) {
-  if (store_) thread_ = std::thread([this] { Loop(); });
-}
+EpisodeWriter::EpisodeWriter(store::Store* store, std::int64_t run) : store_(store), run_(run) {}
 
 EpisodeWriter::~EpisodeWriter() {
   if (!thread_.joinable()) return;
@@ -20,6 +19,9 @@ EpisodeWriter::~EpisodeWriter() {
 
 void EpisodeWriter::Add(const EpisodeRecord& episode) {
   if (!store_) return;
+  // Started with the first episode: by then the worker processes are forked, and none is
+  // forked while a thread of ours is being set up.
+  if (!thread_.joinable()) thread_ = std::thread([this] { Loop(); });
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     pending_.push_back(episode);
@@ -53,13 +55,17 @@ void EpisodeWriter::Loop() {
     lock.unlock();
     std::exception_ptr error;
     if (!error_) {
+      const std::lock_guard<std::mutex> hold(ForkLock());
       try {
         store_->AppendEpisodes(run_, batch);
       } catch (...) {
         error = std::current_exception();
       }
     }
-    batch.clear();
+    {
+      const std::lock_guard<std::mutex> hold(ForkLock());
+      batch.clear();
+    }
     lock.lock();
     if (error && !error_) error_ = error;
   }

@@ -9,9 +9,16 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <mutex>
 #include <type_traits>
 
 namespace ge {
+
+/// What a thread that runs beside ForkedFor's workers (the episode writer, the progress
+/// display) holds while it allocates, and ForkedFor holds while it forks: a child then never
+/// starts with a heap lock that another thread held. glibc's malloc guards itself against
+/// fork; ASan's allocator (GCC 12) does not, and its children hung in malloc.
+std::mutex& ForkLock();
 
 namespace internal {
 void ForkedFor(std::int64_t begin, std::int64_t end, int workers, std::size_t result_size,
