@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <random>
 
 #include "ge/scene_capture/scene_capture.h"
@@ -84,23 +83,20 @@ TEST(PartRemovalTest, RemovesPointsInsideTheVolume) {
   EXPECT_EQ(points[0], Eigen::Vector3d(1.2, 0, 0));  // not inside: on the surface, tolerance 0
 }
 
-// A scan's worth of points against a ~1 k-triangle part, most of them near it.
-TEST(PartRemovalTest, FastEnoughForAScan) {
+// A scan's worth of points against a ~1 k-triangle part, most of them near it. (Its speed is
+// not asserted here: a sanitizer build runs it several times slower.)
+TEST(PartRemovalTest, AScanAgainstAThousandTriangles) {
   const TriangleMesh cylinder = MakeCylinderMesh(0.04, 0.1, 256);
   ASSERT_GT(cylinder.triangles.size(), 1000u);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> xy(-0.1, 0.1), z(-0.02, 0.12);
   std::vector<Eigen::Vector3d> points(33000);
   for (Eigen::Vector3d& p : points) p = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
-  const auto start = std::chrono::steady_clock::now();
   const std::int64_t removed =
       internal::RemovePartPoints({{&cylinder, Eigen::Isometry3d::Identity()}}, 0.005, &points);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // The cylinder grown by 5 mm fills about 0.045^2 pi 0.11 of the 0.2^2 0.14 box: ~12 %.
   EXPECT_GT(removed, 0.09 * 33000);
   EXPECT_LT(removed, 0.15 * 33000);
-  EXPECT_LT(seconds, 0.5);
 }
 
 }  // namespace
