@@ -141,7 +141,6 @@ void CheckPlyHeader(const std::string& path, const std::vector<PlyLimit>& limits
     const std::string key = w.empty() ? "" : w[0];
     if (i == 0) {
       if (h.lines()[0] != "ply") h.Fail(i, "a PLY file starts with the line 'ply'");
-    } else if (key == "comment" || key == "obj_info") {
     } else if (key == "format" && !has_format && w.size() == 3 && elements.empty() &&
                (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian")) {
       has_format = true;
@@ -156,8 +155,8 @@ void CheckPlyHeader(const std::string& path, const std::vector<PlyLimit>& limits
       // A list holds its length and maybe nothing else: at least the length's bytes.
       elements.back().min_bytes += type_size(i, w[2]);
       elements.back().values += 1;
-    } else if (key == "end_header" && w.size() == 1 && has_format) {
-    } else {
+    } else if (key != "comment" && key != "obj_info" &&
+               !(key == "end_header" && w.size() == 1 && has_format)) {
       h.Fail(i, "'" + Printable(h.lines()[i]) +
                     "' is not a PLY header line here (format, element, property, comment, "
                     "end_header, in that order)");

@@ -238,10 +238,10 @@ TEST(MeshIoTest, HeadersAreCheckedBeforeAssimpReadsThem) {
       {dir.Write("huge.stl", huge_stl),
        "huge.stl: its binary STL header gives 4000000000 triangles; at most 5000000 are read"},
   };
-  for (const auto& [path, message] : cases) {
-    SCOPED_TRACE(path);
-    EXPECT_THAT([&] { LoadMesh(path, MeshLoadOptions{}, nullptr); },
-                ThrowsMessage<InputError>(HasSubstr(message)));
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.first);
+    EXPECT_THAT([&] { LoadMesh(c.first, MeshLoadOptions{}, nullptr); },
+                ThrowsMessage<InputError>(HasSubstr(c.second)));
   }
 }
 

@@ -426,9 +426,10 @@ TEST(ReadDepthImageTest, ThePixelsTheHeaderGivesAreCheckedFirst) {
   const std::string exr = std::string("\x76\x2f\x31\x01", 4) + le32(2) +
                           std::string("dataWindow\0box2i\0", 17) + le32(16) + le32(0) + le32(0) +
                           le32(99999) + le32(99999) + std::string(1, '\0');
-  for (const auto& [name, bytes] : {std::pair<std::string, std::string>("/huge.png", png),
+  for (const auto& [file, bytes] : {std::pair<std::string, std::string>("/huge.png", png),
                                     {"/huge.tiff", tiff},
                                     {"/huge.exr", exr}}) {
+    const std::string name = file;  // a lambda cannot capture a structured binding
     SCOPED_TRACE(name);
     std::ofstream(dir + name, std::ios::binary) << bytes;
     EXPECT_THAT([&] { ReadDepthImage(dir + name, kTinyCamera); },
