@@ -43,6 +43,14 @@ int CompleteRuns(const std::string& store) {
   return complete;
 }
 
+// Runs the study whole into dir/whole: its metrics.csv, or "" if it failed.
+std::string RunWhole(const testing::TempDir& dir, const std::string& study) {
+  const testing::RunResult whole =
+      RunTool("study " + study + " --quiet --out " + dir.Path("whole"));
+  EXPECT_EQ(whole.exit_code, 0) << whole.output;
+  return whole.exit_code == 0 ? ReadFile(dir.Path("whole/metrics.csv")) : "";
+}
+
 // What a finished folder must hold: the whole run's tables, and a report that parses.
 void ExpectFinishedAsWhole(const std::string& out, const std::string& metrics) {
   EXPECT_EQ(ReadFile(out + "/metrics.csv"), metrics);
@@ -53,12 +61,10 @@ TEST(FaultE2E, KilledAtTwentyRandomPointsNothingFinishedIsLost) {
   const testing::TempDir dir;
   const std::string study = SmallStudy(dir);
   const auto start = std::chrono::steady_clock::now();
-  const testing::RunResult whole =
-      RunTool("study " + study + " --quiet --out " + dir.Path("whole"));
+  const std::string metrics = RunWhole(dir, study);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  ASSERT_EQ(whole.exit_code, 0) << whole.output;
-  const std::string metrics = ReadFile(dir.Path("whole/metrics.csv"));
+  ASSERT_FALSE(metrics.empty());
 
   // Kills at times drawn over half the whole run's length, each run resuming the last; once
   // a folder's study has finished, the next kills go to a fresh one.
@@ -123,10 +129,8 @@ testing::RunResult RunWithFileSizeLimit(const std::string& args, rlim_t max_byte
 TEST(FaultE2E, AFullDiskStopsTheStudyWithExitTwoAndTheRerunFinishesIt) {
   const testing::TempDir dir;
   const std::string study = SmallStudy(dir);
-  const testing::RunResult whole =
-      RunTool("study " + study + " --quiet --out " + dir.Path("whole"));
-  ASSERT_EQ(whole.exit_code, 0) << whole.output;
-  const std::string metrics = ReadFile(dir.Path("whole/metrics.csv"));
+  const std::string metrics = RunWhole(dir, study);
+  ASSERT_FALSE(metrics.empty());
   const auto store_bytes = static_cast<rlim_t>(fs::file_size(dir.Path("whole/study.sqlite")));
 
   struct Fill {
@@ -182,9 +186,7 @@ TEST(FaultE2E, AFullDiskStopsTheStudyWithExitTwoAndTheRerunFinishesIt) {
 TEST(FaultE2E, ATruncatedOrCorruptStoreOnResumeIsTheUsersError) {
   const testing::TempDir dir;
   const std::string study = SmallStudy(dir);
-  const testing::RunResult whole =
-      RunTool("study " + study + " --quiet --out " + dir.Path("whole"));
-  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  ASSERT_FALSE(RunWhole(dir, study).empty());
   const std::string good = ReadFile(dir.Path("whole/study.sqlite"));
   ASSERT_GT(good.size(), 64u * 1024);
   std::string corrupt = good;

@@ -56,6 +56,14 @@ TaskSpec TableCylinder() {
   return task;
 }
 
+// The same cylinder standing alone on the belt, approached from the side.
+TaskSpec BeltCylinder() {
+  TaskSpec task = LoadTaskFile(Data("tasks/belt_rotorcap.yaml"));
+  task.object = LoadObjectFile(Data("objects/cylinder.yaml"));
+  task.neighbours.clear();
+  return task;
+}
+
 // A straight line of gripper poses across contact boundaries.
 struct Sweep {
   const char* name;
@@ -179,9 +187,7 @@ TEST(ConformanceTest, BoxJaw) {
 TEST(ConformanceTest, CutoutJaw) {
   // The belt scene with the cylinder as its part: from the side, the groove runs up the jaw,
   // along the standing cylinder, which sinks into it until it meets both flanks.
-  TaskSpec task = LoadTaskFile(Data("tasks/belt_rotorcap.yaml"));
-  task.object = LoadObjectFile(Data("objects/cylinder.yaml"));
-  task.neighbours.clear();
+  const TaskSpec task = BeltCylinder();
   const GripperDesign gripper = Gripper("e_cutout");
   const Engines engines(task, gripper, "");
   // d is how far the cylinder's +x edge is past the jaw's inner face. A flank, whose normal
@@ -265,9 +271,7 @@ TEST(ConformanceTest, ThinPlate) {
 
 // The gripper's base (FCL's box primitive, Bullet's hull of its corners in a kinematic body).
 TEST(ConformanceTest, Base) {
-  TaskSpec task = LoadTaskFile(Data("tasks/belt_rotorcap.yaml"));
-  task.object = LoadObjectFile(Data("objects/cylinder.yaml"));
-  task.neighbours.clear();
+  const TaskSpec task = BeltCylinder();
   const GripperDesign gripper = Gripper("a_standard");
   const Engines engines(task, gripper, "");
   // From the side, beside the part: the base, 40 mm tall, down onto the belt; the jaws, 20 mm
