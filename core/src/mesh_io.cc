@@ -148,10 +148,10 @@ int CapHoles(const std::map<Edge, EdgeUse>& edges, TriangleMesh* mesh) {
   return loops;
 }
 
-bool IsStl(const std::string& path) {
+std::string LowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".stl";
+  return ext;
 }
 
 // Checks what a mesh file's size and header say before Assimp reads it: its parsers trust
@@ -167,10 +167,12 @@ void CheckMeshFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char head[84] = {};
   in.read(head, sizeof(head));
-  if (std::string(head, 4) == "ply\n" || std::string(head, 5) == "ply\r\n") {
+  // Assimp reads a file as PLY by its name or its first word: so do we.
+  if (LowerExtension(path) == ".ply" || std::string(head, 3) == "ply") {
     const std::string what = "the most a mesh may hold";
     CheckPlyHeader(path, {{"vertex", kMaxMeshTriangles, what}, {"face", kMaxMeshTriangles, what}});
-  } else if (IsStl(path) && in.gcount() == sizeof(head) && std::string(head, 5) != "solid") {
+  } else if (LowerExtension(path) == ".stl" && in.gcount() == sizeof(head) &&
+             std::string(head, 5) != "solid") {
     // A binary STL: 80 bytes, the count of triangles, then 50 bytes each.
     std::uint32_t triangles = 0;
     std::memcpy(&triangles, head + 80, 4);

@@ -209,7 +209,7 @@ TEST(MeshIoTest, EmptyAndMissingFilesNameThePath) {
 }
 
 // What a file's header claims is checked before Assimp reads it: its PLY parser hung on the
-// first two files below (found by the mesh_ply fuzzer), and it allocates for a header's counts.
+// first three files below (found by the mesh_ply fuzzer), and it allocates for a header's counts.
 TEST(MeshIoTest, HeadersAreCheckedBeforeAssimpReadsThem) {
   testing::TempDir dir;
   const std::string ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n";
@@ -220,6 +220,9 @@ TEST(MeshIoTest, HeadersAreCheckedBeforeAssimpReadsThem) {
       {dir.Write("hang.ply", ply + "element face 4\nproperty lis\nformat ascii 1.0\n"
                                    "end_header\n3 0 1 3\n3 0 3 2\n"),
        "hang.ply:6: 'property lis' is not a PLY header line here"},
+      {dir.Write("garbled.ply",
+                 "ply\xcd\xbe\xcd\xbe\nformat ascii 1.0\nelement vertex 4\npply\nend_header\n"),
+       "garbled.ply:1: a PLY file starts with the line 'ply'"},
       {dir.Write("cut.ply", ply + "property fpllo"),
        "cut.ply: the PLY header has no end_header line (in its first 10000 lines)"},
       {dir.Write("format.ply", ply + "format ascii 1.0\nend_header\n1 2 3\n"),
