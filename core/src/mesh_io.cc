@@ -266,6 +266,13 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, M
     for (unsigned f = 0; f < in->mNumFaces; ++f) {
       const aiFace& face = in->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= in->mNumVertices) {
+          ThrowInputError(at, "face " + std::to_string(f) + " names vertex " +
+                                  std::to_string(face.mIndices[k]) + ", but the mesh has " +
+                                  std::to_string(in->mNumVertices) + " vertices");
+        }
+      }
       raw.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
                                  base + static_cast<int>(face.mIndices[1]),
                                  base + static_cast<int>(face.mIndices[2]));

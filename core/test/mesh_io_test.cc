@@ -225,6 +225,12 @@ TEST(MeshIoTest, HeadersAreCheckedBeforeAssimpReadsThem) {
        "garbled.ply:1: a PLY file starts with the line 'ply'"},
       {dir.Write("cut.ply", ply + "property fpllo"),
        "cut.ply: the PLY header has no end_header line (in its first 10000 lines)"},
+      // Vertex lines garbled so that a face names a vertex past the last: it was read out
+      // of bounds (found by the mesh_ply fuzzer under ASan).
+      {dir.Write("index.ply", ply + "property float y\nproperty float z\nelement face 4\n"
+                                    "property list uchar int vertex_indices\nend_header\n0 0 0\n"
+                                    "1 0 0'0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3(0 3 2\n3 1 2 4\n"),
+       "index.ply: face 2 names vertex 4, but the mesh has 4 vertices"},
       {dir.Write("format.ply", ply + "format ascii 1.0\nend_header\n1 2 3\n"),
        "format.ply:5: 'format ascii 1.0' is not a PLY header line here"},
       {dir.Write("type.ply", ply + "property quad y\nend_header\n"),
