@@ -1,6 +1,5 @@
 #include "ge/core/mesh_io.h"
 
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <array>
@@ -247,9 +246,10 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, M
   if (!std::filesystem::is_regular_file(path, ec)) ThrowInputError(at, "mesh file not found");
   CheckMeshFile(path);
   Assimp::Importer importer;
-  // No vertex joining or normal generation here: Assimp's joiner compares normals too,
-  // so we weld by position ourselves and derive normals from the winding.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
+  // No post-processing: Assimp's joiner compares normals too, so we weld by position
+  // ourselves and derive normals from the winding; and its triangulation failed an assertion
+  // (an abort) on a garbled PLY, so polygons are fanned here.
+  const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr) {
     ThrowInputError(at, std::string("cannot read mesh: ") + importer.GetErrorString());
   }
@@ -265,17 +265,18 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, M
     }
     for (unsigned f = 0; f < in->mNumFaces; ++f) {
       const aiFace& face = in->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      for (unsigned k = 0; k < 3; ++k) {
+      if (face.mNumIndices < 3) continue;  // points and lines carry no surface
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= in->mNumVertices) {
           ThrowInputError(at, "face " + std::to_string(f) + " names vertex " +
                                   std::to_string(face.mIndices[k]) + ", but the mesh has " +
                                   std::to_string(in->mNumVertices) + " vertices");
         }
       }
-      raw.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
-                                 base + static_cast<int>(face.mIndices[1]),
-                                 base + static_cast<int>(face.mIndices[2]));
+      const auto vertex = [&](unsigned k) { return base + static_cast<int>(face.mIndices[k]); };
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+        raw.triangles.emplace_back(vertex(0), vertex(k), vertex(k + 1));
+      }
     }
   }
   if (raw.triangles.size() > kMaxMeshTriangles || raw.vertices.size() > kMaxMeshTriangles) {

@@ -223,6 +223,13 @@ TEST(MeshIoTest, HeadersAreCheckedBeforeAssimpReadsThem) {
       {dir.Write("garbled.ply",
                  "ply\xcd\xbe\xcd\xbe\nformat ascii 1.0\nelement vertex 4\npply\nend_header\n"),
        "garbled.ply:1: a PLY file starts with the line 'ply'"},
+      // Assimp's triangulation failed an assertion and aborted on this one (mesh_ply fuzzer).
+      {dir.Write("abort.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                 "property float y\nproperty float z\nelement face 4\nproperty list "
+                 "uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                 "0 0 1 203 \n 1\n3 0 1 3\n3 1 3 2\n3 1 2 3\n"),
+       "abort.ply:"},
       {dir.Write("cut.ply", ply + "property fpllo"),
        "cut.ply: the PLY header has no end_header line (in its first 10000 lines)"},
       // Vertex lines garbled so that a face names a vertex past the last: it was read out
