@@ -55,44 +55,101 @@ std::string Rest(const std::vector<std::string>& words) {
   return Printable(text);
 }
 
+// What the header's lines give, as they are read.
+struct HeaderValues {
+  std::vector<std::string> names, types;
+  std::vector<std::uint64_t> sizes, counts;
+  std::uint64_t width{0}, height{0}, points{0};
+  std::size_t width_line{0};
+  std::set<std::string> seen;
+};
+
+// At the DATA line (index `i`): checks what the header gave, lays out the fields, and checks
+// the counts against the limit and the file's bytes.
+void FinishAtData(const TextHeader& h, std::size_t i, const std::vector<std::string>& w,
+                  const HeaderValues& v, Layout* out) {
+  out->format = w.size() > 1 ? w[1] : "";
+  if (out->format != "ascii" && out->format != "binary" && out->format != "binary_compressed") {
+    h.Fail(i, "DATA (" + Printable(out->format) + ") must be ascii, binary or binary_compressed");
+  }
+  const auto per_field = [&](const char* what, std::size_t n, bool optional) {
+    if ((n == 0 && optional) || n == v.names.size()) return;
+    h.Fail(i, std::string("the header's ") + what + " gives " + std::to_string(n) +
+                  " entries for its " + std::to_string(v.names.size()) + " FIELDS");
+  };
+  if (v.names.empty()) h.Fail(i, "the header names no FIELDS before DATA");
+  per_field("SIZE", v.sizes.size(), false);
+  per_field("TYPE", v.types.size(), false);
+  per_field("COUNT", v.counts.size(), true);
+  if (!v.seen.count("WIDTH") || !v.seen.count("HEIGHT")) {
+    h.Fail(i, std::string("the header gives no ") + (v.seen.count("WIDTH") ? "HEIGHT" : "WIDTH") +
+                  " before DATA");
+  }
+  const bool has_points = v.seen.count("POINTS") > 0;
+  out->points = has_points ? v.points : Times(v.width, v.height);
+  out->points_field = has_points ? "POINTS" : "WIDTH x HEIGHT";
+  if (!has_points) out->points_line = i;
+  h.CheckLimit(out->points_line, out->points_field, out->points, kMaxCloudPoints, kCloudLimit);
+  h.CheckLimit(v.width_line, "WIDTH x HEIGHT", Times(v.width, v.height), kMaxCloudPoints,
+               kCloudLimit);
+  if (out->points != v.width * v.height) {
+    h.Fail(out->points_line, "POINTS (" + std::to_string(v.points) +
+                                 ") differs from WIDTH x HEIGHT (" +
+                                 std::to_string(v.width * v.height) + ")");
+  }
+  for (std::size_t k = 0; k < v.names.size(); ++k) {
+    Field f{v.names[k],       v.types[k][0], v.sizes[k], v.counts.empty() ? 1 : v.counts[k],
+            out->point_bytes, out->values};
+    out->point_bytes = Plus(out->point_bytes, Times(f.size, f.count));
+    out->values = Plus(out->values, f.count);
+    out->fields.push_back(f);
+  }
+  const std::uint64_t data_bytes = Times(out->points, out->point_bytes);
+  if (out->format == "binary") {
+    h.CheckBytes(out->points_line, out->points_field, out->points, data_bytes);
+  } else if (out->format == "ascii") {
+    h.CheckBytes(out->points_line, out->points_field, out->points,
+                 AsciiBytes(Times(out->points, out->values)));
+  } else {
+    // LZF turns at most 264 bytes into 3: the data cannot unpack to over 100 times its size.
+    h.CheckBytes(out->points_line, out->points_field, out->points, data_bytes / 100);
+  }
+}
+
 // Reads the header up to its DATA line, checks it, and lays out the fields.
 Layout ReadLayout(const TextHeader& h) {
   Layout out;
-  std::vector<std::string> names, types;
-  std::vector<std::uint64_t> sizes, counts;
-  std::uint64_t width = 0, height = 0, points = 0;
-  std::size_t width_line = 0;
-  std::set<std::string> seen;
+  HeaderValues v;
   for (std::size_t i = 0; i < h.lines().size(); ++i) {
     const std::vector<std::string> w = Words(h.lines()[i]);
     if (w.empty() || w[0][0] == '#') continue;
     const std::string key = w[0] == "COLUMNS" ? "FIELDS" : w[0];
-    if (!seen.insert(key).second) h.Fail(i, "the header gives " + key + " twice");
+    if (!v.seen.insert(key).second) h.Fail(i, "the header gives " + key + " twice");
     if (key == "VERSION") {
     } else if (key == "FIELDS") {
-      names.assign(w.begin() + 1, w.end());
+      v.names.assign(w.begin() + 1, w.end());
     } else if (key == "TYPE") {
-      types.assign(w.begin() + 1, w.end());
-      for (const std::string& t : types) {
+      v.types.assign(w.begin() + 1, w.end());
+      for (const std::string& t : v.types) {
         if (t != "I" && t != "U" && t != "F")
           h.Fail(i, "TYPE (" + Printable(t) + ") must be I, U or F");
       }
     } else if (key == "SIZE" || key == "COUNT") {
-      std::vector<std::uint64_t>& into = key == "SIZE" ? sizes : counts;
+      std::vector<std::uint64_t>& into = key == "SIZE" ? v.sizes : v.counts;
       for (std::size_t k = 1; k < w.size(); ++k) into.push_back(h.Count(i, w, k, key));
-      for (const std::uint64_t v : into) {
-        if (key == "SIZE" && v != 1 && v != 2 && v != 4 && v != 8) {
-          h.Fail(i, "SIZE (" + std::to_string(v) + ") must be 1, 2, 4 or 8");
+      for (const std::uint64_t n : into) {
+        if (key == "SIZE" && n != 1 && n != 2 && n != 4 && n != 8) {
+          h.Fail(i, "SIZE (" + std::to_string(n) + ") must be 1, 2, 4 or 8");
         }
-        if (key == "COUNT" && v == 0) h.Fail(i, "COUNT (0) must be at least 1");
+        if (key == "COUNT" && n == 0) h.Fail(i, "COUNT (0) must be at least 1");
       }
     } else if (key == "WIDTH") {
-      width = h.Count(i, w, 1, "WIDTH");
-      width_line = i;
+      v.width = h.Count(i, w, 1, "WIDTH");
+      v.width_line = i;
     } else if (key == "HEIGHT") {
-      height = h.Count(i, w, 1, "HEIGHT");
+      v.height = h.Count(i, w, 1, "HEIGHT");
     } else if (key == "POINTS") {
-      points = h.Count(i, w, 1, "POINTS");
+      v.points = h.Count(i, w, 1, "POINTS");
       out.points_line = i;
     } else if (key == "VIEWPOINT") {
       bool ok = w.size() == 8;
@@ -107,53 +164,7 @@ Layout ReadLayout(const TextHeader& h) {
                       ") must be 7 finite numbers: a position, and a quaternion w x y z not 0");
       }
     } else if (key == "DATA") {
-      out.format = w.size() > 1 ? w[1] : "";
-      if (out.format != "ascii" && out.format != "binary" && out.format != "binary_compressed") {
-        h.Fail(i,
-               "DATA (" + Printable(out.format) + ") must be ascii, binary or binary_compressed");
-      }
-      const auto per_field = [&](const char* what, std::size_t n, bool optional) {
-        if ((n == 0 && optional) || n == names.size()) return;
-        h.Fail(i, std::string("the header's ") + what + " gives " + std::to_string(n) +
-                      " entries for its " + std::to_string(names.size()) + " FIELDS");
-      };
-      if (names.empty()) h.Fail(i, "the header names no FIELDS before DATA");
-      per_field("SIZE", sizes.size(), false);
-      per_field("TYPE", types.size(), false);
-      per_field("COUNT", counts.size(), true);
-      if (!seen.count("WIDTH") || !seen.count("HEIGHT")) {
-        h.Fail(i, std::string("the header gives no ") + (seen.count("WIDTH") ? "HEIGHT" : "WIDTH") +
-                      " before DATA");
-      }
-      const bool has_points = seen.count("POINTS") > 0;
-      out.points = has_points ? points : Times(width, height);
-      out.points_field = has_points ? "POINTS" : "WIDTH x HEIGHT";
-      if (!has_points) out.points_line = i;
-      h.CheckLimit(out.points_line, out.points_field, out.points, kMaxCloudPoints, kCloudLimit);
-      h.CheckLimit(width_line, "WIDTH x HEIGHT", Times(width, height), kMaxCloudPoints,
-                   kCloudLimit);
-      if (out.points != width * height) {
-        h.Fail(out.points_line, "POINTS (" + std::to_string(points) +
-                                    ") differs from WIDTH x HEIGHT (" +
-                                    std::to_string(width * height) + ")");
-      }
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        Field f{names[k],        types[k][0], sizes[k], counts.empty() ? 1 : counts[k],
-                out.point_bytes, out.values};
-        out.point_bytes = Plus(out.point_bytes, Times(f.size, f.count));
-        out.values = Plus(out.values, f.count);
-        out.fields.push_back(f);
-      }
-      const std::uint64_t data_bytes = Times(out.points, out.point_bytes);
-      if (out.format == "binary") {
-        h.CheckBytes(out.points_line, out.points_field, out.points, data_bytes);
-      } else if (out.format == "ascii") {
-        h.CheckBytes(out.points_line, out.points_field, out.points,
-                     AsciiBytes(Times(out.points, out.values)));
-      } else {
-        // LZF turns at most 264 bytes into 3: the data cannot unpack to over 100 times its size.
-        h.CheckBytes(out.points_line, out.points_field, out.points, data_bytes / 100);
-      }
+      FinishAtData(h, i, w, v, &out);
     } else {
       h.Fail(i, "'" + Printable(w[0]) +
                     "' is not a PCD header line (VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
