@@ -90,6 +90,12 @@ std::vector<std::string> Words(const std::string& line) {
   return words;
 }
 
+std::string LowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
 std::string Printable(const std::string& text) {
   constexpr std::size_t kMax = 40;
   std::string shown = text.substr(0, kMax);

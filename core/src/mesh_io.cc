@@ -147,12 +147,6 @@ int CapHoles(const std::map<Edge, EdgeUse>& edges, TriangleMesh* mesh) {
   return loops;
 }
 
-std::string LowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 // Checks what a mesh file's size and header say before Assimp reads it: its parsers trust
 // a PLY header (and hung on a malformed one) and a binary STL's triangle count.
 void CheckMeshFile(const std::string& path) {

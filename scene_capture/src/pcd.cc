@@ -1,6 +1,7 @@
 // Our own PCD reader: PCL's trusts its header and crashed on files it should refuse.
 #include "pcd.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -39,7 +40,9 @@ struct Layout {
   std::size_t points_line{0};  // where the count of points was given
   std::string points_field;
   float viewpoint[7]{0, 0, 0, 1, 0, 0, 0};
-  const Field* xyz[3]{nullptr, nullptr, nullptr};
+  std::size_t xyz[3]{0, 0, 0};  // indices into `fields`: a copy stays valid
+
+  const Field& axis(int i) const { return fields[xyz[i]]; }
 };
 
 const char* const kCloudLimit = "the points a cloud may hold";
@@ -174,14 +177,13 @@ Layout ReadLayout(const TextHeader& h) {
   if (out.points == 0) Fail(h.path(), "holds no points");
   for (int axis = 0; axis < 3; ++axis) {
     const std::string name(1, "xyz"[axis]);
-    for (const Field& f : out.fields) {
-      if (f.name == name) out.xyz[axis] = &f;
-    }
-    if (!out.xyz[axis]) Fail(h.path(), "the cloud has no '" + name + "' field");
-    if (!out.xyz[axis]->numeric()) {
-      Fail(h.path(), "the cloud's '" + name + "' field (TYPE " +
-                         std::string(1, out.xyz[axis]->type) + ", SIZE " +
-                         std::to_string(out.xyz[axis]->size) + ") is not a number");
+    const auto it = std::find_if(out.fields.begin(), out.fields.end(),
+                                 [&](const Field& f) { return f.name == name; });
+    if (it == out.fields.end()) Fail(h.path(), "the cloud has no '" + name + "' field");
+    out.xyz[axis] = static_cast<std::size_t>(it - out.fields.begin());
+    if (!it->numeric()) {
+      Fail(h.path(), "the cloud's '" + name + "' field (TYPE " + std::string(1, it->type) +
+                         ", SIZE " + std::to_string(it->size) + ") is not a number");
     }
   }
   return out;
@@ -254,7 +256,7 @@ void ReadAscii(const TextHeader& h, const Layout& layout, std::ifstream& in, Sca
       }
       Eigen::Vector3d p;
       for (int axis = 0; axis < 3; ++axis) {
-        const Field& f = *layout.xyz[axis];
+        const Field& f = layout.axis(axis);
         if (!Parse(w[f.value], f, &p[axis])) {
           h.Fail(line_index, "'" + Printable(w[f.value]) + "' is not a value of field " + f.name +
                                  " (TYPE " + std::string(1, f.type) + ", SIZE " +
@@ -353,7 +355,7 @@ Scan ReadPcd(const std::string& path) {
     for (std::uint64_t i = 0; i < layout.points; ++i) {
       Eigen::Vector3d p;
       for (int axis = 0; axis < 3; ++axis) {
-        const Field& f = *layout.xyz[axis];
+        const Field& f = layout.axis(axis);
         const std::uint64_t at =
             planes ? layout.points * f.offset + i * f.bytes() : f.offset + i * layout.point_bytes;
         p[axis] = Decode(data.data() + at, f);

@@ -34,13 +34,6 @@ void RequireFile(const std::string& path) {
   if (!fs::is_regular_file(path, ec)) Fail(path, "is not a regular file");
 }
 
-std::string LowerExtension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 std::string DescribeImageType(const cv::Mat& image) {
   static const char* const kDepths[] = {"8-bit",         "8-bit signed",  "16-bit",
                                         "16-bit signed", "32-bit signed", "32-bit float",

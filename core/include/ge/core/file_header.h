@@ -39,6 +39,8 @@ class TextHeader {
 };
 
 std::vector<std::string> Words(const std::string& line);
+// The extension of `path` in lower case (".ply"): a file's format is named either way.
+std::string LowerExtension(const std::string& path);
 // `text` as a message may quote it: at most 40 characters, each unprintable one shown as '?'.
 std::string Printable(const std::string& text);
 // a * b and a + b, or the largest count where they overflow.
