@@ -20,6 +20,7 @@ add_library(ge_core
   src/occupancy_map.cc
   src/params.cc
   src/task_params.cc
+  src/bin_spec.cc
   src/task_spec.cc
   src/study_spec.cc)
 add_library(ge::core ALIAS ge_core)

@@ -41,6 +41,7 @@ nlohmann::ordered_json ReportJson(const TaskSpec& task, const Scored& s,
   report["settings"] = settings;  // with how the map was simulated
   if (!e.map_geometry.empty()) report["settings"]["map"]["simulated_as"] = e.map_geometry;
   report["settling"] = e.settling;
+  if (e.bin) report["bin"] = pipeline::BinPickJson(*e.bin);
   report["thresholds"] = {{"w_min", task.thresholds.w_min},
                           {"i_max", task.thresholds.i_max},
                           {"translation_weight", task.thresholds.translation_weight},

@@ -2,7 +2,9 @@
 #include <memory>
 
 #include "commands.h"
+#include "ge/core/content_cache.h"
 #include "ge/core/gripper_file.h"
+#include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/run_json.h"
 #include "ge/pipeline/sampling.h"
 #include "ge/store/store.h"
@@ -13,9 +15,13 @@ namespace ge::app {
 namespace {
 
 void RunSample(const RunOptions& options) {
-  const TaskSpec task = options.LoadTask();
+  const TaskSpec loaded = options.LoadTask();
+  const std::uint64_t seed = options.Seed(loaded);
+  // A bin is filled with the seed, and its top part sampled.
+  pipeline::BinPick pick;
+  const TaskSpec task =
+      loaded.bin ? pipeline::PickFromBin(loaded, seed, 0, DefaultCacheDir(), &pick) : loaded;
   const GripperDesign gripper = LoadGripperFile(options.gripper);
-  const std::uint64_t seed = options.Seed(task);
   const std::filesystem::path dir(options.out);
   PrepareOutputDir(dir, "summary.json");
 
@@ -32,6 +38,7 @@ void RunSample(const RunOptions& options) {
   summary["gripper"] = gripper.name;
   summary["object"] = ObjectJson(task.object);
   summary["settings"] = settings;
+  if (task.bin) summary["bin"] = pipeline::BinPickJson(pick);
   summary["counts"] = pipeline::CountsJson(grasps);
   summary["sampler_exhausted"] = grasps.sampler_exhausted;
   summary["digests"] = {

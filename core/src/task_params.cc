@@ -169,6 +169,10 @@ std::vector<ParamField<SimParams>> SimFields() {
           "be in (0, 0.01) m"),
       NumberField(
           "jaw_mass", &P::jaw_mass, [](const P& p) { return p.jaw_mass > 0; }, kPositive),
+      LengthField(
+          "rolling_friction", &P::rolling_friction,
+          [](const P& p) { return p.rolling_friction >= 0 && p.rolling_friction < 0.05; },
+          "be in [0, 0.05) m"),
   };
 }
 

@@ -1,5 +1,8 @@
 #include "ge/core/task_spec.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "ge/core/mesh_io.h"
@@ -123,6 +126,52 @@ Environment ReadEnvironment(MapReader& task_in) {
   return env;
 }
 
+// Refuses a bin its part cannot lie in, or whose pile could not fit in it.
+void CheckFillFits(MapReader& bin_in, MapReader& fill_in, const BinSpec& bin,
+                   const ObjectModel& part) {
+  const Eigen::AlignedBox3d bounds = part.mesh.Bounds();
+  Eigen::Vector3d part_size = bounds.sizes();
+  Eigen::Vector3d inner = bin.params.inner;
+  std::sort(part_size.data(), part_size.data() + 3);
+  std::sort(inner.data(), inner.data() + 3);
+  const auto mm = [](const Eigen::Vector3d& v) {
+    char text[80];
+    std::snprintf(text, sizeof text, "%.0f x %.0f x %.0f mm", 1e3 * v.x(), 1e3 * v.y(),
+                  1e3 * v.z());
+    return std::string(text);
+  };
+  bin_in.Require((part_size.array() <= inner.array()).all(), "inner",
+                 "hold the part (the bin is " + mm(bin.params.inner) +
+                     " inside; the part's bounding box is " + mm(bounds.sizes()) + ")");
+  const double pile = static_cast<double>(bin.fill.count) * bounds.volume();
+  const double space = bin.params.inner.prod();
+  char figures[160];
+  std::snprintf(figures, sizeof figures,
+                "fit in the bin (%lld parts' bounding boxes take %.1f l; the bin holds %.1f l)",
+                static_cast<long long>(bin.fill.count), 1e3 * pile, 1e3 * space);
+  fill_in.Require(pile <= space, "count", figures);
+  const double radius = bounds.sizes().norm() / 2;
+  fill_in.Require(bin.fill.drop_height > radius, "drop_height",
+                  "be over the part's half diagonal (" +
+                      std::to_string(static_cast<int>(std::lround(1e3 * radius))) +
+                      " mm), or it starts in the floor");
+}
+
+// `bin:` of a task file; its part goes to `part`.
+BinSpec ReadBin(MapReader& in, ObjectModel* part) {
+  BinSpec bin;
+  bin.location = internal::LocationOf(in.file(), in.node()).ToString();
+  ReadParams(in, BinParams::Spec(), &bin.params);
+  bin.X_WB = in.Pose("pose");
+  MapReader fill = in.Map("fill");
+  *part = ReadObjectRef(fill, "object");
+  ReadParams(fill, BinFillParams::Spec(), &bin.fill);
+  CheckFillFits(in, fill, bin, *part);
+  fill.Finish();
+  in.Finish();
+  return bin;
+}
+
 }  // namespace
 
 TaskSpec LoadTaskFile(const std::string& path) {
@@ -131,9 +180,19 @@ TaskSpec LoadTaskFile(const std::string& path) {
   TaskSpec task;
   task.source = path;
   task.name = in.String("name", std::filesystem::path(path).stem().string());
-  task.object = ReadObjectRef(in, "object");
-  task.X_WO = in.Pose("object_pose");
+  if (std::optional<MapReader> bin = in.MaybeMap("bin")) {
+    for (const char* key : {"object", "object_pose", "neighbours"}) {
+      in.Require(!in.Has(key), key, "be left out: the bin's fill gives it");
+    }
+    task.bin = ReadBin(*bin, &task.object);
+  } else {
+    task.object = ReadObjectRef(in, "object");
+    task.X_WO = in.Pose("object_pose");
+  }
   task.environment = ReadEnvironment(in);
+  if (task.bin) {
+    for (const Box& wall : task.bin->Walls()) task.environment.boxes.push_back(wall);
+  }
   ForEachItem(in, "neighbours", [&](MapReader& item) {
     Neighbour n;
     n.object = ReadObjectRef(item, "object");

@@ -190,9 +190,15 @@ ApproachSummary SummarizeApproaches(const std::vector<TargetCost>& costs) {
 
 }  // namespace
 
-Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
+Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run) {
   Evaluation e;
+  std::optional<TaskSpec> picked;
+  if (given.bin) {
+    e.bin.emplace();
+    picked = PickFromBin(given, options.seed, options.bin_part, options.cache_dir, &*e.bin);
+  }
+  const TaskSpec& task = picked ? *picked : given;
   e.databases = BuildGraspDatabases(task, gripper, options.seed, options.threads, store, run);
   e.seconds = e.databases.seconds;
 

@@ -78,6 +78,7 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
           {"slip_limit_m", p.slip_limit},
           {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
           {"contact_threshold_m", p.contact_threshold},
+          {"rolling_friction_m", p.rolling_friction},
           {"jaws", "held by their guides: they slide, never turn"},
           {"convergence_check",
            "the 1/240 s step was checked against 1/480 s on the table scene (N = 500, grippers "
@@ -104,14 +105,16 @@ nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
   counts["sampler_exhausted"] = e.databases.sampler_exhausted;
   counts["straight"] = e.approach.straight;
   counts["planned"] = e.approach.planned;
-  return {{"counts", counts},
-          {"approach", ApproachJson(e.approach)},
-          {"collision_geometry", e.object_geometry},
-          {"map_geometry", e.map_geometry},
-          {"settling", e.settling},
-          {"resumed_episodes", e.resumed_episodes},
-          {"simulated_steps", e.simulated_steps},
-          {"timings_s", e.seconds}};
+  nlohmann::ordered_json summary = {{"counts", counts},
+                                    {"approach", ApproachJson(e.approach)},
+                                    {"collision_geometry", e.object_geometry},
+                                    {"map_geometry", e.map_geometry},
+                                    {"settling", e.settling},
+                                    {"resumed_episodes", e.resumed_episodes},
+                                    {"simulated_steps", e.simulated_steps},
+                                    {"timings_s", e.seconds}};
+  if (e.bin) summary["bin"] = BinPickJson(*e.bin);
+  return summary;
 }
 
 }  // namespace ge::pipeline

@@ -99,6 +99,10 @@ void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shap
     neighbours.push_back(
         Add(shapes.neighbour(i), ToBt(X_WN0.back()), n.mass, ToBt(n.inertia_P), n.friction));
   }
+  if (p.rolling_friction > 0) {
+    for (btRigidBody* body : neighbours) body->setRollingFriction(btScalar(p.rolling_friction));
+    object->setRollingFriction(btScalar(p.rolling_friction));
+  }
 }
 
 EpisodeWorld::~EpisodeWorld() {

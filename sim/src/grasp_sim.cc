@@ -31,25 +31,6 @@ btScalar GeometricMeanFriction(const btCollisionObject* a, const btCollisionObje
   return std::sqrt(a->getFriction() * b->getFriction());
 }
 
-BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& parts) {
-  BodySpec spec;
-  spec.mass = object.mass;
-  spec.friction = object.friction;
-  spec.reach = object.torque_radius;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(object.mass_properties.inertia);
-  Eigen::Matrix3d R = eig.eigenvectors();
-  if (R.determinant() < 0) R.col(2) = -R.col(2);
-  spec.X_OP.linear() = R;
-  spec.X_OP.translation() = object.mass_properties.com;
-  spec.inertia_P = eig.eigenvalues();
-  const Eigen::Isometry3d X_PO = spec.X_OP.inverse();
-  for (const std::vector<Eigen::Vector3d>& hull : parts.hulls) {
-    std::vector<Eigen::Vector3d>& out = spec.hulls_P.emplace_back();
-    for (const Eigen::Vector3d& p : hull) out.push_back(X_PO * p);
-  }
-  return spec;
-}
-
 // Lets the part and its neighbours come to rest where the task puts them, for at most
 // max_time, and starts every episode there: placed by hand, bodies sink into their margins
 // or tip as soon as they are simulated, and an episode would count that as the gripper's
@@ -101,6 +82,29 @@ std::string SettleScene(SimModel::Data* d) {
 
 }  // namespace
 
+namespace internal {
+
+BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& parts) {
+  BodySpec spec;
+  spec.mass = object.mass;
+  spec.friction = object.friction;
+  spec.reach = object.torque_radius;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(object.mass_properties.inertia);
+  Eigen::Matrix3d R = eig.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);
+  spec.X_OP.linear() = R;
+  spec.X_OP.translation() = object.mass_properties.com;
+  spec.inertia_P = eig.eigenvalues();
+  const Eigen::Isometry3d X_PO = spec.X_OP.inverse();
+  for (const std::vector<Eigen::Vector3d>& hull : parts.hulls) {
+    std::vector<Eigen::Vector3d>& out = spec.hulls_P.emplace_back();
+    for (const Eigen::Vector3d& p : hull) out.push_back(X_PO * p);
+  }
+  return spec;
+}
+
+}  // namespace internal
+
 SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std::string& cache_dir)
     : data_(std::make_unique<Data>()) {
   const SimParams& params = task.simulation;
@@ -115,7 +119,7 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std
   const DecompositionParams decomposition;
   const ConvexDecomposition object_parts =
       DecomposeConvex(task.object.mesh, decomposition, cache_dir);
-  d.object = MakeBodySpec(task.object, object_parts);
+  d.object = internal::MakeBodySpec(task.object, object_parts);
   d.X_WO = task.X_WO;
   size_t hull_vertices = 0;
   for (const auto& hull : object_parts.hulls) hull_vertices += hull.size();
@@ -123,7 +127,7 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std
                     " convex parts, " + std::to_string(hull_vertices) + " hull vertices";
   for (const Neighbour& n : task.neighbours) {
     d.neighbours.push_back(
-        MakeBodySpec(n.object, DecomposeConvex(n.object.mesh, decomposition, cache_dir)));
+        internal::MakeBodySpec(n.object, DecomposeConvex(n.object.mesh, decomposition, cache_dir)));
     d.X_WN.push_back(n.X_WN);
   }
   GE_DEMAND(task.environment.MapResolved());

@@ -6,6 +6,7 @@
 
 #include "ge/core/gripper.h"
 #include "ge/core/task_spec.h"
+#include "ge/sim/convex_decomposition.h"
 #include "ge/sim/grasp_sim.h"
 
 namespace ge::sim {
@@ -20,6 +21,9 @@ struct BodySpec {
   double friction{0};
   double reach{0};  // the largest com-to-surface distance (m): no point is faster than w times it
 };
+
+// The body of `object`, from its convex parts.
+BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& parts);
 
 }  // namespace internal
 

@@ -35,6 +35,10 @@ struct SimParams {
   double shake_frequency{2.0};       // Hz
   double collision_margin{0.001};    // Bullet's margin; its 4 cm default inflates small parts
   double jaw_mass{0.1};              // kg per jaw
+  // The part's and its neighbours' rolling resistance: the lever (m) of the torque that
+  // resists rolling at a contact, times the other body's friction. Bullet's contacts have
+  // none, so a cap on its side rolls on for as long as it is simulated; parts in a bin need it.
+  double rolling_friction{0};
 
   /// The fields as a task file names them, with their checks.
   static const ParamSpec<SimParams>& Spec();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ge/core/approach_spec.h"
+#include "ge/core/bin_spec.h"
 #include "ge/core/error.h"
 #include "ge/core/filter_params.h"
 #include "ge/core/geometry.h"
@@ -48,10 +49,13 @@ struct Neighbour {
 struct TaskSpec {
   std::string name;
   std::string source;  // the task file, or "built-in"
-  ObjectModel object;
+  ObjectModel object;  // in a bin, the part it is filled with
   Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};
-  Environment environment;
+  Environment environment;  // with a bin, its walls and floor among the boxes
   std::vector<Neighbour> neighbours;
+  /// A bin instead of a placed part: until pipeline::ResolveBin fills it for a seed and
+  /// picks the target, X_WO and neighbours are empty.
+  std::optional<BinSpec> bin;
   ApproachSpec approach;
   Thresholds thresholds;
   SamplerParams sampling;

@@ -3,11 +3,13 @@
 #include <atomic>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ge/metrics/gripper_metrics.h"
 #include "ge/metrics/wrench_quality.h"
+#include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/sampling.h"
 
 namespace ge::pipeline {
@@ -26,7 +28,9 @@ struct EvaluationOptions {
   int threads{1};
   /// Epsilon from the simulated contacts: <= 3 points per jaw patch with 6-edge cones.
   metrics::WrenchParams wrench{6};
-  std::string cache_dir;  // convex decompositions; "" for none
+  std::string cache_dir;  // convex decompositions and bin fills; "" for none
+  /// A bin task's target: its place in the pile's pick order, 0 the top part (< BinTargets).
+  int bin_part{0};
   /// Once it reads true, no further episode starts (those running finish and are kept).
   const std::atomic<bool>* stop{nullptr};
   Progress* progress{nullptr};
@@ -42,7 +46,8 @@ struct ApproachSummary {
   double share{0};  // of the planning and simulation time of this call, summed over targets
 };
 
-/// One gripper on one task, sampled, simulated and scored (SPEC §2).
+/// One gripper on one task, sampled, simulated and scored (SPEC §2). A bin task is filled
+/// with options.seed first, and options.bin_part is picked from it (PickFromBin).
 struct Evaluation {
   GraspDatabases databases;
   std::vector<EpisodeRecord> episodes;  // one per filtered target, in target order
@@ -58,6 +63,7 @@ struct Evaluation {
   std::string object_geometry;            // how the part's collision geometry was built
   std::string map_geometry;               // how the scanned map became boxes; "" for none
   std::string settling;                   // how far the part and its neighbours settled
+  std::optional<BinPick> bin;             // a bin task's fill (options.seed) and target
   std::map<std::string, double> seconds;  // wall time per stage
 };
 
