@@ -3,6 +3,7 @@ add_library(ge_app STATIC
   src/sample_command.cc
   src/evaluate_command.cc
   src/capture_command.cc
+  src/scene_command.cc
   src/study_command.cc
   src/study_report.cc
   src/run_report.cc
@@ -13,7 +14,7 @@ add_library(ge_app STATIC
   src/output.cc)
 target_include_directories(ge_app PUBLIC src)
 target_link_libraries(ge_app PUBLIC ge::pipeline ge::store CLI11::CLI11 nlohmann_json::nlohmann_json
-                             PRIVATE ge::scene_capture opencv_core opencv_imgproc opencv_imgcodecs)
+                             PRIVATE ge::scene_capture ge::collision opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(gripper-eval src/main.cc)
 target_link_libraries(gripper-eval PRIVATE ge_app)

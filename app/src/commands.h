@@ -11,6 +11,8 @@ void AddSampleCommand(CLI::App* app);
 void AddEvaluateCommand(CLI::App* app);
 /// Adds `gripper-eval capture`.
 void AddCaptureCommand(CLI::App* app);
+/// Adds `gripper-eval scene`.
+void AddSceneCommand(CLI::App* app);
 /// Adds `gripper-eval study`, `merge` and `report`.
 void AddStudyCommands(CLI::App* app);
 

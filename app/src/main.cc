@@ -20,6 +20,7 @@ int Run(int argc, char** argv) {
   ge::app::AddEvaluateCommand(&app);
   ge::app::AddStudyCommands(&app);
   ge::app::AddCaptureCommand(&app);
+  ge::app::AddSceneCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
