@@ -194,6 +194,65 @@ TEST_F(TaskSpecTest, BadCaptureBlocksNameTheFieldAndValue) {
   }
 }
 
+TEST_F(TaskSpecTest, ABinBecomesItsWallsFloorAndPart) {
+  const std::string path = Task(
+      "bin:\n  inner_mm: [300, 200, 150]\n  wall_mm: 10\n  pose: {xyz_mm: [0, 0, 10]}\n"
+      "  fill: {object: parts/cap.yaml, count: 12, drop_height_mm: 250}\n  pick: all\n");
+  const TaskSpec task = LoadTaskFile(path);
+  ASSERT_TRUE(task.bin.has_value());
+  EXPECT_EQ(task.bin->fill.count, 12);
+  EXPECT_DOUBLE_EQ(task.bin->fill.drop_height, 0.25);
+  EXPECT_EQ(task.bin->params.Pick(), BinPickRule::kAll);
+  EXPECT_THAT(task.bin->location, HasSubstr("task.yaml:2:3"));
+  EXPECT_EQ(task.object.mesh.triangles.size(), 684u);  // the fill's part
+  EXPECT_TRUE(task.neighbours.empty());
+  // The floor and four walls: the floor's top face is the bin frame's z = 0 (10 mm up), the
+  // walls' inner faces 150 and 100 mm from the centre, their rims 160 mm up.
+  ASSERT_EQ(task.environment.boxes.size(), 5u);
+  const Box& floor = task.environment.boxes[0];
+  EXPECT_NEAR(floor.X_WB.translation().z() + floor.size.z() / 2, 0.010, 1e-12);
+  for (std::size_t i = 1; i < 5; ++i) {
+    const Box& wall = task.environment.boxes[i];
+    const Eigen::Vector3d c = wall.X_WB.translation();
+    const double inner =
+        i < 3 ? std::abs(c.x()) - wall.size.x() / 2 : std::abs(c.y()) - wall.size.y() / 2;
+    EXPECT_NEAR(inner, i < 3 ? 0.150 : 0.100, 1e-12) << i;
+    EXPECT_NEAR(c.z() + wall.size.z() / 2, 0.160, 1e-12) << i;
+  }
+  EXPECT_TRUE(task.bin->Inside({0.1, 0.05, 0.05}));
+  EXPECT_FALSE(task.bin->Inside({0.16, 0, 0.05}));
+  EXPECT_FALSE(task.bin->Inside({0, 0, 0.005}));
+}
+
+TEST_F(TaskSpecTest, BadBinsNameTheFieldAndTheReason) {
+  const std::string fill = "  fill: {object: parts/cap.yaml, count: 12, drop_height_mm: 250}\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"  inner_mm: [300, 200, 150]\n  fill: {object: parts/cap.yaml, count: 0}\n",
+       "task.yaml:3:41: bin.fill.count (0) must be from 1 to 200"},
+      {"  inner_mm: [300, 200, 150]\n  wall_mm: 0\n" + fill,
+       "task.yaml:3:12: bin.wall_mm (0) must be over zero"},
+      {"  inner_mm: [100, 30, 40]\n" + fill,
+       "bin.inner_mm ([100, 30, 40]) must hold the part (the bin is 100 x 30 x 40 mm inside; the "
+       "part's bounding box is 45 x 45 x 115 mm)"},
+      {"  inner_mm: [130, 100, 100]\n" + fill,
+       "bin.fill.count (12) must fit in the bin (12 parts' bounding boxes take 2.8 l; the bin "
+       "holds 1.3 l)"},
+      {"  inner_mm: [300, 200, 150]\n  fill: {object: parts/cap.yaml, drop_height_mm: 20}\n",
+       "bin.fill.drop_height_mm (20) must be over the part's half diagonal (66 mm)"},
+      {"  inner_mm: [300, 200, 150]\n  pick: first\n" + fill, "bin.pick (first) must be one of"},
+      {"  inner_mm: [300, 200, 150]\n", "bin.fill"},
+  };
+  for (const auto& [body, message] : cases) {
+    const std::string path = Task("bin:\n" + body);
+    EXPECT_THAT([&] { LoadTaskFile(path); }, ThrowsMessage<InputError>(HasSubstr(message))) << body;
+  }
+  const std::string both =
+      Task("object: parts/cap.yaml\nbin:\n  inner_mm: [300, 200, 150]\n" + fill);
+  EXPECT_THAT([&] { LoadTaskFile(both); },
+              ThrowsMessage<InputError>(HasSubstr("object (parts/cap.yaml) must be left out: the "
+                                                  "bin's fill gives it")));
+}
+
 TEST_F(TaskSpecTest, IntrinsicsFileNeedsEveryKey) {
   const std::string good = dir_.Write("k.yaml", "fx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\n");
   const CameraIntrinsics k = LoadIntrinsicsFile(good);
