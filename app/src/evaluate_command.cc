@@ -173,6 +173,7 @@ void RunEvaluate(const EvaluateOptions& options) {
   settings["approach"] = task.planning.enabled ? "planned" : "straight";
   settings["simulation"] = pipeline::SimulationJson(task.simulation, eval.wrench);
 
+  FillBins(task, {seed}, eval.threads);
   std::unique_ptr<store::Store> db;
   const std::filesystem::path dir(options.out);
   if (!options.out.empty()) {

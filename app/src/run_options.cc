@@ -6,6 +6,7 @@
 #include "ge/core/error.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/parallel.h"
+#include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/run_json.h"
 #include "ge/scene_capture/scene_capture.h"
 
@@ -42,6 +43,16 @@ TaskSpec RunOptions::LoadTask() const {
 }
 
 void ResolveTaskMap(TaskSpec* task) { scene::ResolveMap(task, DefaultCacheDir()); }
+
+void FillBins(const TaskSpec& task, const std::vector<std::uint64_t>& seeds, int threads) {
+  if (!task.bin) return;
+  const std::string cache = DefaultCacheDir();
+  // Decomposed once, before the threads share it from the cache.
+  pipeline::PickFromBin(task, seeds.front(), 0, cache, nullptr);
+  ParallelFor(1, static_cast<std::int64_t>(seeds.size()), threads, [&](std::int64_t i) {
+    pipeline::PickFromBin(task, seeds[static_cast<std::size_t>(i)], 0, cache, nullptr);
+  });
+}
 
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,
                                             std::uint64_t seed) {

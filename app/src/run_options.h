@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "ge/core/gripper.h"
 #include "ge/core/task_spec.h"
@@ -33,6 +34,11 @@ struct RunOptions {
 /// Loads or captures the task's scanned map, if it names one, with the maps cached beside
 /// the convex decompositions.
 void ResolveTaskMap(TaskSpec* task);
+
+/// Fills a bin task's bin for each seed, on `threads` threads, into the cache, before
+/// anything is written: a pile that does not settle is refused as input (exit 2), and the
+/// evaluations then read their fills from the cache. Does nothing for a task without a bin.
+void FillBins(const TaskSpec& task, const std::vector<std::uint64_t>& seeds, int threads);
 
 /// The settings of the grasp databases, as they go into every report.
 nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const TaskSpec& task,

@@ -70,6 +70,8 @@ void RunStudyCommand(const StudyOptions& options) {
   const pipeline::Shard shard = ParseShard(options.shard);
   StudySpec study = LoadStudyFile(options.study_file);
   for (TaskSpec& task : study.tasks) ResolveTaskMap(&task);
+  const int threads = options.threads > 0 ? options.threads : HardwareThreads();
+  for (const TaskSpec& task : study.tasks) FillBins(task, study.seeds, threads);
   const nlohmann::ordered_json identity = pipeline::StudyIdentity(study);
   const fs::path dir = MakeOutputDir(options.out);
   std::unique_ptr<store::Store> db = store::Store::Open(StorePath(dir));
@@ -77,7 +79,7 @@ void RunStudyCommand(const StudyOptions& options) {
 
   InstallStopHandlers();
   pipeline::StudyRunOptions run;
-  run.threads = options.threads > 0 ? options.threads : HardwareThreads();
+  run.threads = threads;
   run.shard = shard;
   run.stop = &g_stop;
   run.cache_dir = DefaultCacheDir();

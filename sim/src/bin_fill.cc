@@ -22,10 +22,8 @@ namespace {
 using internal::BodySpec;
 
 // Changes whenever the way a bin is filled does, so that old cache entries are not read.
-constexpr std::uint64_t kFillVersion = 1;
+constexpr std::uint64_t kFillVersion = 2;
 constexpr std::uint64_t kDropStream = 0xb1;
-constexpr double kStill = 0.0005;      // m, at a body's farthest point...
-constexpr double kStillWindow = 0.25;  // ...over this long (s)
 
 void HashMesh(Fnv1a* h, const TriangleMesh& mesh) {
   h->AddValue(mesh.vertices.size());
@@ -168,35 +166,9 @@ double DeepestContact(internal::EpisodeWorld& w) {
   return deepest;
 }
 
-// Steps `w` until no free body has moved by more than kStill at any point over the last
-// kStillWindow, for at most max_time (s). Returns the steps, or -1 if the pile is still
-// moving then. A speed test never passes here: two caps lying against each other rock in
-// place at up to 0.3 rad/s in Bullet, for as long as they are simulated, and go nowhere.
-int StepUntilStill(internal::EpisodeWorld* w, double reach, const SimParams& p, double max_time) {
-  const int window = p.Steps(kStillWindow);
-  const int max_steps = p.Steps(max_time);
-  std::vector<btTransform> before;
-  for (int steps = 0; steps < max_steps; ++steps) {
-    if (steps % window == 0) {
-      bool still = !before.empty();
-      for (std::size_t i = 0; i < before.size(); ++i) {
-        const btTransform& now = w->free_bodies[i]->getWorldTransform();
-        const btTransform step = before[i].inverse() * now;
-        still = still && (now.getOrigin() - before[i].getOrigin()).length() +
-                                 step.getRotation().getAngle() * reach <
-                             kStill;
-      }
-      if (still) return steps;
-      before.clear();
-      for (const btRigidBody* b : w->free_bodies) before.push_back(b->getWorldTransform());
-    }
-    w->world.stepSimulation(static_cast<btScalar>(p.time_step), 0);
-  }
-  return -1;
-}
-
 BinFill Drop(const TaskSpec& task, std::uint64_t seed, const std::string& cache_dir) {
   const BinSpec& bin = *task.bin;
+  internal::UseGeometricMeanFriction();
   SimModel::Data d;
   d.params = task.simulation;
   d.environment = task.environment;
@@ -214,7 +186,8 @@ BinFill Drop(const TaskSpec& task, std::uint64_t seed, const std::string& cache_
     d.X_WN.assign(fill.X_WO.begin() + 1, fill.X_WO.end());
     const internal::WorkspaceShapes shapes(d);
     internal::EpisodeWorld w(d, shapes);
-    const int steps = StepUntilStill(&w, spec.reach, d.params, bin.fill.settle_time);
+    const int steps = internal::StepUntilStill(
+        &w, std::vector<const BodySpec*>(fill.X_WO.size(), &spec), d.params, bin.fill.settle_time);
     fill.simulated_time += steps * d.params.time_step;
     if (steps < 0) {
       char what[240];

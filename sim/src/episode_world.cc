@@ -10,6 +10,8 @@ namespace {
 constexpr double kGravity = 9.81;  // m/s^2
 constexpr double kEnvironmentFriction = 0.5;
 constexpr btScalar kGuideErp = 0.8f;
+constexpr double kStill = 0.0005;      // m, at a body's farthest point...
+constexpr double kStillWindow = 0.25;  // ...over this long (s)
 
 }  // namespace
 
@@ -103,6 +105,34 @@ void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shap
     for (btRigidBody* body : neighbours) body->setRollingFriction(btScalar(p.rolling_friction));
     object->setRollingFriction(btScalar(p.rolling_friction));
   }
+}
+
+int StepUntilStill(EpisodeWorld* w, const std::vector<const BodySpec*>& specs, const SimParams& p,
+                   double max_time) {
+  const int window = p.Steps(kStillWindow);
+  const int max_steps = p.Steps(max_time);
+  std::vector<btTransform> before;  // the bodies at the window's start
+  const auto still = [&] {
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const btTransform& now = w->free_bodies[i]->getWorldTransform();
+      const btScalar turn = (before[i].inverse() * now).getRotation().getAngle();
+      if ((now.getOrigin() - before[i].getOrigin()).length() + turn * specs[i]->reach >= kStill) {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (int steps = 0; steps < max_steps; ++steps) {
+    if (steps % window == 0) {
+      if (!before.empty() && still()) return steps;
+      before.clear();
+      for (std::size_t i = 0; i < specs.size(); ++i) {
+        before.push_back(w->free_bodies[i]->getWorldTransform());
+      }
+    }
+    w->world.stepSimulation(static_cast<btScalar>(p.time_step), 0);
+  }
+  return -1;
 }
 
 EpisodeWorld::~EpisodeWorld() {

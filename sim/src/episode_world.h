@@ -75,6 +75,14 @@ struct EpisodeWorld {
                   const Eigen::Isometry3d& X_WGpre, double opening);
 };
 
+// Steps `w` until none of its first specs.size() free bodies (the part, then the neighbours,
+// in a world without the gripper) has moved by more than 0.5 mm at any point over the last
+// 0.25 s, for at most max_time (s). Returns the steps, or -1 if they still move then. A
+// speed test never passes in a pile: two caps lying against each other rock in place at up
+// to 0.3 rad/s in Bullet, for as long as they are simulated, and go nowhere.
+int StepUntilStill(EpisodeWorld* w, const std::vector<const BodySpec*>& specs, const SimParams& p,
+                   double max_time);
+
 template <typename Visit>
 void EpisodeWorld::ForEachTouch(const btCollisionObject* a, const btCollisionObject* b,
                                 Visit&& visit) const {

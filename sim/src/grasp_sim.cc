@@ -25,16 +25,32 @@ namespace {
 
 using internal::BodySpec;
 
-// Bullet multiplies the two frictions of a contact; a pair of materials is better served by
-// their geometric mean, so that jaw 0.4 on part 0.4 grips with 0.4, and 0 on anything is 0.
-btScalar GeometricMeanFriction(const btCollisionObject* a, const btCollisionObject* b) {
-  return std::sqrt(a->getFriction() * b->getFriction());
+// Steps the scene until its bodies have been below rest_speed for 0.1 s, or for max_time.
+int StepUntilAtRest(internal::EpisodeWorld* w, const std::vector<const BodySpec*>& specs,
+                    const SimParams& p) {
+  // At rest for 0.1 s: a cube that fell 5 mm still rocks by 1e-4 rad after rest_time.
+  const int rest_steps = p.Steps(0.1);
+  const int max_steps = p.Steps(p.max_time);
+  int steps = 0;
+  for (int still = 0; steps < max_steps && still <= rest_steps; ++steps) {
+    w->world.stepSimulation(static_cast<btScalar>(p.time_step), 0);
+    bool at_rest = true;
+    for (size_t i = 0; i < specs.size(); ++i) {
+      const btRigidBody& b = *w->free_bodies[i];
+      at_rest = at_rest &&
+                b.getLinearVelocity().length() + b.getAngularVelocity().length() * specs[i]->reach <
+                    p.rest_speed;
+    }
+    still = at_rest ? still + 1 : 0;
+  }
+  return steps;
 }
 
 // Lets the part and its neighbours come to rest where the task puts them, for at most
 // max_time, and starts every episode there: placed by hand, bodies sink into their margins
 // or tip as soon as they are simulated, and an episode would count that as the gripper's
-// interference. Returns how far they moved, for the report.
+// interference. A pile in a bin is still when it stops going anywhere (StepUntilStill).
+// Returns how far they moved, for the report.
 std::string SettleScene(SimModel::Data* d) {
   d->X_WO_rest = d->X_WO;
   const SimParams& p = d->params;
@@ -42,20 +58,13 @@ std::string SettleScene(SimModel::Data* d) {
   internal::EpisodeWorld w(*d, shapes);
   std::vector<const BodySpec*> specs{&d->object};
   for (const BodySpec& n : d->neighbours) specs.push_back(&n);
-  // At rest for 0.1 s: a cube that fell 5 mm still rocks by 1e-4 rad after rest_time.
-  const int rest_steps = p.Steps(0.1);
   const int max_steps = p.Steps(p.max_time);
   int steps = 0;
-  for (int still = 0; steps < max_steps && still <= rest_steps; ++steps) {
-    w.world.stepSimulation(static_cast<btScalar>(p.time_step), 0);
-    bool at_rest = true;
-    for (size_t i = 0; i < specs.size(); ++i) {
-      const btRigidBody& b = *w.free_bodies[i];
-      at_rest = at_rest &&
-                b.getLinearVelocity().length() + b.getAngularVelocity().length() * specs[i]->reach <
-                    p.rest_speed;
-    }
-    still = at_rest ? still + 1 : 0;
+  if (d->pile) {
+    steps = internal::StepUntilStill(&w, specs, p, p.max_time);
+    if (steps < 0) steps = max_steps;
+  } else {
+    steps = StepUntilAtRest(&w, specs, p);
   }
   // How far body i moved (mm, deg); its new pose is X_WO_rest or X_WN[i - 1].
   auto moved = [&](size_t i, Eigen::Isometry3d* X_W) {
@@ -84,6 +93,14 @@ std::string SettleScene(SimModel::Data* d) {
 
 namespace internal {
 
+// Bullet multiplies the two frictions of a contact; a pair of materials is better served by
+// their geometric mean, so that jaw 0.4 on part 0.4 grips with 0.4, and 0 on anything is 0.
+btScalar GeometricMeanFriction(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::sqrt(a->getFriction() * b->getFriction());
+}
+
+void UseGeometricMeanFriction() { gCalculateCombinedFrictionCallback = &GeometricMeanFriction; }
+
 BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& parts) {
   BodySpec spec;
   spec.mass = object.mass;
@@ -109,13 +126,14 @@ SimModel::SimModel(const TaskSpec& task, const GripperDesign& gripper, const std
     : data_(std::make_unique<Data>()) {
   const SimParams& params = task.simulation;
   GE_DEMAND(params.IsValid());  // the task file's loader validated it
-  gCalculateCombinedFrictionCallback = &GeometricMeanFriction;
+  internal::UseGeometricMeanFriction();
   Data& d = *data_;
   d.params = params;
   d.clearance = task.sampling.clearance;
   d.gripper = gripper;
   d.thresholds = task.thresholds;
   d.environment = task.environment;
+  d.pile = task.bin.has_value();
   const DecompositionParams decomposition;
   const ConvexDecomposition object_parts =
       DecomposeConvex(task.object.mesh, decomposition, cache_dir);

@@ -22,6 +22,10 @@ struct BodySpec {
   double reach{0};  // the largest com-to-surface distance (m): no point is faster than w times it
 };
 
+// Sets Bullet's rule for a contact's friction (a global) to the geometric mean of the two
+// bodies' coefficients; every world of ours is built after calling it.
+void UseGeometricMeanFriction();
+
 // The body of `object`, from its convex parts.
 BodySpec MakeBodySpec(const ObjectModel& object, const ConvexDecomposition& parts);
 
@@ -33,6 +37,7 @@ struct SimModel::Data {
   GripperDesign gripper;
   Thresholds thresholds;
   Environment environment;
+  bool pile{false};  // the part and its neighbours are a bin's pile
   internal::BodySpec object;
   Eigen::Isometry3d X_WO;       // the task's: the frame of the grasps and the approach paths
   Eigen::Isometry3d X_WO_rest;  // the part at the start of an episode: settled (SettleScene)
