@@ -7,7 +7,8 @@ target_link_libraries(ge_pipeline PUBLIC ge::core ge::grasp ge::store ge::metric
                                          nlohmann_json::nlohmann_json
                                   PRIVATE ge::planning ge::sim)
 
-ge_add_test(ge_pipeline_test test/sampling_test.cc test/evaluation_test.cc test/study_test.cc)
+ge_add_test(ge_pipeline_test test/sampling_test.cc test/evaluation_test.cc test/study_test.cc
+  test/bin_pick_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_pipeline_test PRIVATE ge::pipeline)
   target_include_directories(ge_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)

@@ -50,7 +50,14 @@ StudyLayout ReadLayout(const store::Store& db, const std::string& store_path) {
   if (!held) ThrowInputError({store_path}, "holds no study (was it written by `study`?)");
   StudyLayout layout;
   layout.identity = Json::parse(*held);
-  for (const Json& t : layout.identity.at("tasks")) layout.tasks.push_back(t.at("name"));
+  for (const Json& t : layout.identity.at("tasks")) {
+    // A bin that picks each of its parts is scored per place from the top (StudyRunInfo).
+    const int parts = t.value("bin_targets", 0);
+    if (parts == 0) layout.tasks.push_back(t.at("name"));
+    for (int k = 1; k <= parts; ++k) {
+      layout.tasks.push_back(t.at("name").get<std::string>() + " part " + std::to_string(k));
+    }
+  }
   for (const Json& g : layout.identity.at("grippers")) layout.grippers.push_back(g.at("name"));
   layout.seeds = layout.identity.at("seeds").get<std::vector<std::uint64_t>>();
   return layout;

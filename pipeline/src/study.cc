@@ -6,6 +6,7 @@
 
 #include "ge/core/error.h"
 #include "ge/core/hash.h"
+#include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/run_json.h"
 
 namespace ge::pipeline {
@@ -35,7 +36,10 @@ std::vector<StudyItem> StudyItems(const StudySpec& study) {
   std::vector<StudyItem> items;
   for (std::size_t t = 0; t < study.tasks.size(); ++t) {
     for (std::size_t g = 0; g < study.grippers.size(); ++g) {
-      for (std::uint64_t seed : study.seeds) items.push_back({t, g, seed});
+      const int parts = study.tasks[t].bin ? BinTargets(study.tasks[t]) : 1;
+      for (std::uint64_t seed : study.seeds) {
+        for (int part = 0; part < parts; ++part) items.push_back({t, g, seed, part});
+      }
     }
   }
   return items;
@@ -51,6 +55,8 @@ nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
   };
   nlohmann::ordered_json tasks = entries(study.tasks, study.task_files);
   for (std::size_t i = 0; i < study.tasks.size(); ++i) {
+    const TaskSpec& task = study.tasks[i];
+    if (task.bin && BinTargets(task) > 1) tasks[i]["bin_targets"] = BinTargets(task);
     // A scanned map is more input than the task file: the scan may change under it.
     const OccupancyMap& map = study.tasks[i].environment.map;
     if (map.empty()) continue;
@@ -98,7 +104,12 @@ store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int t
   settings.update(GraspSettingsJson(task));
   settings["simulation"] = SimulationJson(task.simulation, EvaluationOptions().wrench);
   settings["map"] = MapJson(task.environment.map);
-  return {"study", task.name, study.grippers[item.gripper].name, item.seed, settings.dump()};
+  std::string name = task.name;
+  if (task.bin && BinTargets(task) > 1) {
+    name += " part " + std::to_string(item.bin_part + 1);
+    settings["bin_part"] = item.bin_part;
+  }
+  return {"study", name, study.grippers[item.gripper].name, item.seed, settings.dump()};
 }
 
 bool SameEvaluation(const store::RunInfo& a, const store::RunInfo& b) {
@@ -130,6 +141,7 @@ StudyRunOutcome RunStudy(const StudySpec& study, store::Store* db, const StudyRu
     const std::int64_t run = it != stored.end() ? it->id : db->BeginRun(info);
     EvaluationOptions eval;
     eval.seed = item.seed;
+    eval.bin_part = item.bin_part;
     eval.threads = options.threads;
     eval.cache_dir = options.cache_dir;
     eval.stop = options.stop;

@@ -10,7 +10,7 @@ namespace {
 constexpr double kGravity = 9.81;  // m/s^2
 constexpr double kEnvironmentFriction = 0.5;
 constexpr btScalar kGuideErp = 0.8f;
-constexpr double kStill = 0.0005;      // m, at a body's farthest point...
+constexpr double kStill = 0.001;       // m, at a body's farthest point...
 constexpr double kStillWindow = 0.25;  // ...over this long (s)
 
 }  // namespace
@@ -131,6 +131,16 @@ int StepUntilStill(EpisodeWorld* w, const std::vector<const BodySpec*>& specs, c
       }
     }
     w->world.stepSimulation(static_cast<btScalar>(p.time_step), 0);
+    if (getenv("GE_DBG") && steps % window == window - 1 && steps > max_steps - 8 * window) {
+      for (std::size_t i = 0; i < specs.size(); ++i) {
+        const btTransform& now = w->free_bodies[i]->getWorldTransform();
+        const btScalar turn = (before[i].inverse() * now).getRotation().getAngle();
+        fprintf(stderr, "%zu: %.2f mm %.3f deg z %.1f | ", i,
+                1e3 * (now.getOrigin() - before[i].getOrigin()).length(), turn * 57.3,
+                1e3 * now.getOrigin().z());
+      }
+      fprintf(stderr, "\n");
+    }
   }
   return -1;
 }

@@ -76,10 +76,11 @@ struct EpisodeWorld {
 };
 
 // Steps `w` until none of its first specs.size() free bodies (the part, then the neighbours,
-// in a world without the gripper) has moved by more than 0.5 mm at any point over the last
+// in a world without the gripper) has moved by more than 1 mm at any point over the last
 // 0.25 s, for at most max_time (s). Returns the steps, or -1 if they still move then. A
 // speed test never passes in a pile: two caps lying against each other rock in place at up
-// to 0.3 rad/s in Bullet, for as long as they are simulated, and go nowhere.
+// to 0.3 rad/s in Bullet, for as long as they are simulated, and go nowhere; a Dolt part on
+// a pile creeps by 0.9 mm per 0.25 s at its farthest point for seconds on end.
 int StepUntilStill(EpisodeWorld* w, const std::vector<const BodySpec*>& specs, const SimParams& p,
                    double max_time);
 

@@ -20,15 +20,17 @@ struct Shard {
   int count{1};
 };
 
-/// One evaluation of a study: indices into the spec's tasks and grippers, and a seed.
+/// One evaluation of a study: indices into the spec's tasks and grippers, and a seed (a
+/// bin's fill); for a bin that picks more than its top part, the target's place from the top.
 struct StudyItem {
   std::size_t task{0};
   std::size_t gripper{0};
   std::uint64_t seed{0};
+  int bin_part{0};
 };
 
-/// Every evaluation, task by task, gripper by gripper, seed by seed: the order shards,
-/// reports and the progress display use.
+/// Every evaluation, task by task, gripper by gripper, seed by seed, part by part: the order
+/// shards, reports and the progress display use.
 std::vector<StudyItem> StudyItems(const StudySpec& study);
 
 /// What makes two stores hold the same study: the names and file contents (digests) of its
@@ -41,7 +43,8 @@ nlohmann::ordered_json StudyIdentity(const StudySpec& study);
 void ClaimStore(store::Store* db, const std::string& path, const nlohmann::ordered_json& identity);
 
 /// The run of `item` in a study store: kind "study", and the task's and gripper's names in
-/// the task_file and gripper_file columns (a study keeps them unique).
+/// the task_file and gripper_file columns (a study keeps them unique). A bin task that picks
+/// each part is named "<task> part <k>", k from 1 at the top: each place is scored over fills.
 store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int threads);
 bool SameEvaluation(const store::RunInfo& a, const store::RunInfo& b);
 
