@@ -131,16 +131,6 @@ int StepUntilStill(EpisodeWorld* w, const std::vector<const BodySpec*>& specs, c
       }
     }
     w->world.stepSimulation(static_cast<btScalar>(p.time_step), 0);
-    if (getenv("GE_DBG") && steps % window == window - 1 && steps > max_steps - 8 * window) {
-      for (std::size_t i = 0; i < specs.size(); ++i) {
-        const btTransform& now = w->free_bodies[i]->getWorldTransform();
-        const btScalar turn = (before[i].inverse() * now).getRotation().getAngle();
-        fprintf(stderr, "%zu: %.2f mm %.3f deg z %.1f | ", i,
-                1e3 * (now.getOrigin() - before[i].getOrigin()).length(), turn * 57.3,
-                1e3 * now.getOrigin().z());
-      }
-      fprintf(stderr, "\n");
-    }
   }
   return -1;
 }
