@@ -21,6 +21,7 @@
 #include "ge/core/gripper_file.h"
 #include "ge/core/random.h"
 #include "ge/metrics/wrench_quality.h"
+#include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/evaluation.h"
 #include "ge/pipeline/sampling.h"
 #include "ge/planning/approach_planner.h"
@@ -171,12 +172,16 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+ge::TaskSpec DataTask(const std::string& name) {
+  return ge::LoadTaskFile(std::string(GE_SOURCE_DIR) + "/data/tasks/" + name + ".yaml");
+}
+
 // (d) One reference scene and jaw: the first `episodes` filtered targets of seed 1 planned,
 // simulated and scored one after the other on one core; then a whole evaluation of a
 // smaller N on 1 and on 2 workers.
 void ReferenceCell(const std::string& task_name, const std::string& gripper_name, int episodes) {
   const std::string data = std::string(GE_SOURCE_DIR) + "/data/";
-  ge::TaskSpec task = ge::LoadTaskFile(data + "tasks/" + task_name + ".yaml");
+  ge::TaskSpec task = DataTask(task_name);
   const ge::GripperDesign gripper =
       ge::LoadGripperFile(data + "grippers/" + gripper_name + ".yaml");
   const std::string cache = ge::DefaultCacheDir();
@@ -222,6 +227,28 @@ void ReferenceCell(const std::string& task_name, const std::string& gripper_name
               gripper_name.c_str(), n / sim, 1e3 * sim / n, 1e3 * sampling / targets,
               1e3 * plan / n, scored > 0 ? 1e3 * epsilon / scored : 0.0,
               workers_seconds[0] / workers_seconds[1]);
+}
+
+// (e) The mean cost of an episode (ms) over the first `episodes` filtered targets of seed 1
+// for jaw d, each simulated straight in, on one core.
+double EpisodeMs(const ge::TaskSpec& task, int episodes) {
+  const ge::GripperDesign gripper =
+      ge::LoadGripperFile(std::string(GE_SOURCE_DIR) + "/data/grippers/d_square.yaml");
+  const ge::pipeline::GraspDatabases db =
+      ge::pipeline::BuildGraspDatabases(task, gripper, 1, 1, nullptr, 0);
+  const ge::sim::SimModel model(task, gripper, ge::DefaultCacheDir());
+  ge::sim::SimWorkspace ws(model);
+  const int n = std::min(episodes, static_cast<int>(db.filtered_targets.size()));
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) ws.Run(db.filtered_targets[static_cast<std::size_t>(i)]);
+  return n > 0 ? 1e3 * Seconds(start) / n : 0.0;
+}
+
+// A bin of `parts` rotor caps (the task's bin, filled with seed 1), its top part the target.
+ge::TaskSpec RotorCapBin(int parts) {
+  ge::TaskSpec bin = DataTask("bin_rotorcap");
+  bin.bin->fill.count = parts;
+  return ge::pipeline::PickFromBin(bin, 1, 0, ge::DefaultCacheDir(), nullptr);
 }
 
 }  // namespace
@@ -277,6 +304,15 @@ int main() {
               "plan", "epsilon", "2 vs 1");
   for (const char* scene : {"belt_rotorcap", "belt_dolt", "table_cylinders"}) {
     for (const char* jaw : {"a_standard", "e_cutout"}) ReferenceCell(scene, jaw, 60);
+  }
+  std::printf(
+      "\n(e) a bin of rotor caps (fill 1, the top part the target, jaw d): ms per episode,\n"
+      "    straight in, against the belt scene's (three caps) with the same jaw\n");
+  const double belt = EpisodeMs(DataTask("belt_rotorcap"), 40);
+  std::printf("belt_rotorcap    %8.2f ms\n", belt);
+  for (const int parts : {1, 4, 8, 12, 20}) {
+    const double ms = EpisodeMs(RotorCapBin(parts), 40);
+    std::printf("bin, %2d parts    %8.2f ms  %5.2fx\n", parts, ms, ms / belt);
   }
   return 0;
 }

@@ -5,7 +5,7 @@ target_include_directories(ge_pipeline PUBLIC include PRIVATE src)
 # Planning and simulation are the pipeline's business: its headers speak core and metrics.
 target_link_libraries(ge_pipeline PUBLIC ge::core ge::grasp ge::store ge::metrics
                                          nlohmann_json::nlohmann_json
-                                  PRIVATE ge::planning ge::sim)
+                                  PRIVATE ge::collision ge::planning ge::sim)
 
 ge_add_test(ge_pipeline_test test/sampling_test.cc test/evaluation_test.cc test/study_test.cc
   test/bin_pick_test.cc)

@@ -37,15 +37,10 @@ struct SceneMesh {
   std::vector<int> body;  // per triangle
   std::vector<Body> bodies;
 
-  void Add(TriangleMesh part, const Eigen::Isometry3d& X_W, const cv::Vec3b& colour) {
-    part.Transform(X_W);
-    bodies.push_back({colour, part.Bounds().center(), colour == kFixed});
-    const int base = static_cast<int>(mesh.vertices.size());
-    mesh.vertices.insert(mesh.vertices.end(), part.vertices.begin(), part.vertices.end());
-    for (const Eigen::Vector3i& t : part.triangles) {
-      mesh.triangles.push_back(t + Eigen::Vector3i::Constant(base));
-      body.push_back(static_cast<int>(bodies.size()) - 1);
-    }
+  void Add(const TriangleMesh& part, const Eigen::Isometry3d& X_W, const cv::Vec3b& colour) {
+    bodies.push_back({colour, X_W * part.Bounds().center(), colour == kFixed});
+    mesh.Append(part, X_W);
+    body.resize(mesh.triangles.size(), static_cast<int>(bodies.size()) - 1);
   }
 };
 

@@ -40,6 +40,12 @@ void TriangleMesh::Transform(const Eigen::Isometry3d& X) {
   for (Eigen::Vector3d& v : vertices) v = X * v;
 }
 
+void TriangleMesh::Append(const TriangleMesh& other, const Eigen::Isometry3d& X) {
+  const Eigen::Vector3i base = Eigen::Vector3i::Constant(static_cast<int>(vertices.size()));
+  for (const Eigen::Vector3d& v : other.vertices) vertices.push_back(X * v);
+  for (const Eigen::Vector3i& t : other.triangles) triangles.push_back(t + base);
+}
+
 }  // namespace ge
 
 namespace ge {

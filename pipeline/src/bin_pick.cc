@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "ge/collision/ray_caster.h"
 #include "ge/core/error.h"
 #include "ge/sim/bin_fill.h"
 
@@ -55,8 +56,44 @@ TaskSpec PickFromBin(const TaskSpec& task, std::uint64_t fill_seed, int rank,
   for (std::size_t i = 0; i < fill.X_WO.size(); ++i) {
     if (i != p.target) out.neighbours.push_back({task.object, fill.X_WO[i]});
   }
+  if (task.bin->params.Pick() == BinPickRule::kVisible) {
+    p.visible_share = VisibleShare(out);
+    p.seen = p.visible_share >= task.bin->params.visible_share;
+  }
   if (pick) *pick = std::move(p);
   return out;
+}
+
+double VisibleShare(const TaskSpec& task) {
+  TriangleMesh others;
+  for (const Neighbour& n : task.neighbours) others.Append(n.object.mesh, n.X_WN);
+  for (const Box& box : task.environment.boxes) others.Append(MakeBoxMesh(box.size), box.X_WB);
+  for (const StaticMesh& m : task.environment.meshes) others.Append(m.mesh, m.X_WM);
+  const collision::RayCaster caster(others);
+  const Eigen::Vector3d back = -task.approach.direction.normalized();
+  TriangleMesh part;
+  part.Append(task.object.mesh, task.X_WO);
+  double facing = 0, seen = 0;
+  std::vector<collision::RayHit> hits;
+  for (int t = 0; t < static_cast<int>(part.triangles.size()); ++t) {
+    const Eigen::Vector3d n = part.Normal(t);
+    if (n.dot(back) <= 0) continue;
+    const double area = part.Area(t);
+    facing += area;
+    const Eigen::Vector3i& f = part.triangles[static_cast<std::size_t>(t)];
+    const Eigen::Vector3d a = part.vertices[f[0]], b = part.vertices[f[1]], c = part.vertices[f[2]];
+    const Eigen::Vector3d centre = (a + b + c) / 3;
+    // The centres of the quarters: the middle one's is the triangle's; the others lie halfway
+    // from it to each corner.
+    const Eigen::Vector3d quarters[4] = {centre, (centre + a) / 2, (centre + b) / 2,
+                                         (centre + c) / 2};
+    for (const Eigen::Vector3d& p : quarters) {
+      hits.clear();
+      caster.CastAll(p + 1e-5 * n, back, 0, 10, &hits);
+      if (hits.empty()) seen += area / 4;
+    }
+  }
+  return facing > 0 ? seen / facing : 0;
 }
 
 nlohmann::ordered_json BinPickJson(const BinPick& pick) {
@@ -70,6 +107,8 @@ nlohmann::ordered_json BinPickJson(const BinPick& pick) {
           {"target", pick.target},
           {"rank", pick.rank},
           {"parts_inside", pick.inside},
+          {"visible_share", pick.visible_share},
+          {"seen", pick.seen},
           {"deepest_penetration_mm", 1e3 * pick.deepest_penetration},
           {"simulated_s", pick.simulated_time},
           {"from_cache", pick.from_cache},

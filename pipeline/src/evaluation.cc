@@ -197,6 +197,11 @@ Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
   if (given.bin) {
     e.bin.emplace();
     picked = PickFromBin(given, options.seed, options.bin_part, options.cache_dir, &*e.bin);
+    // A part the approach cannot see is no target: its run holds no grasps.
+    if (!e.bin->seen) {
+      e.metrics = metrics::ComputeGripperMetrics({}, 0, 0, 0);
+      return e;
+    }
   }
   const TaskSpec& task = picked ? *picked : given;
   e.databases = BuildGraspDatabases(task, gripper, options.seed, options.threads, store, run);

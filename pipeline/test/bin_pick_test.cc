@@ -86,5 +86,39 @@ TEST(BinPickTest, ABuriedPartHasNoReachableTargetAndTheTopOneHasSome) {
   EXPECT_EQ(Reachable(under), 0);                          // ...none of them reachable
 }
 
+TEST(BinPickTest, APartIsSeenFromAboveAsMuchAsNothingCoversIt) {
+  const std::string cache = std::string(::testing::TempDir()) + "/bin_pick_cache";
+  TaskSpec alone = PickEveryPart(100);
+  alone.bin->fill.count = 1;
+  EXPECT_NEAR(VisibleShare(PickFromBin(alone, 2, 0, cache, nullptr)), 1.0, 1e-9);
+
+  // The pile of fill 2: its least seen part is seen much less than its top one.
+  TaskSpec pile = PickEveryPart(100);
+  pile.bin->params.pick = "visible";
+  std::vector<BinPick> parts(6);
+  for (int rank = 0; rank < 6; ++rank) PickFromBin(pile, 2, rank, cache, &parts[rank]);
+  const auto least = std::min_element(
+      parts.begin(), parts.end(),
+      [](const BinPick& a, const BinPick& b) { return a.visible_share < b.visible_share; });
+  EXPECT_GT(parts[0].visible_share, 0.9);
+  EXPECT_LT(least->visible_share, parts[0].visible_share - 0.2);
+  // With the least share halfway between, the top part is a target and that one is not.
+  pile.bin->params.visible_share = (least->visible_share + parts[0].visible_share) / 2;
+  EvaluationOptions options;
+  options.seed = 2;
+  options.cache_dir = cache;
+  const GripperDesign gripper = Reference("d_square");
+  options.bin_part = 0;
+  const Evaluation top = Evaluate(pile, gripper, options, nullptr, 0);
+  options.bin_part = least->rank;
+  const Evaluation hidden = Evaluate(pile, gripper, options, nullptr, 0);
+  ASSERT_TRUE(top.bin && hidden.bin);
+  EXPECT_TRUE(top.bin->seen);
+  EXPECT_FALSE(top.databases.filtered_targets.empty());
+  EXPECT_FALSE(hidden.bin->seen);
+  EXPECT_TRUE(hidden.databases.filtered_targets.empty());
+  EXPECT_FALSE(hidden.metrics.success_ratio.has_value());
+}
+
 }  // namespace
 }  // namespace ge::pipeline

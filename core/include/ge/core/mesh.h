@@ -23,6 +23,8 @@ struct TriangleMesh {
   Eigen::AlignedBox3d Bounds() const;
   /// Applies X to every vertex (in place).
   void Transform(const Eigen::Isometry3d& X);
+  /// Adds `other`'s triangles, each vertex moved by X; they keep their order, after ours.
+  void Append(const TriangleMesh& other, const Eigen::Isometry3d& X);
 };
 
 /// What the loader found wrong with a mesh, and what it did about it.

@@ -20,8 +20,13 @@ struct BinPick {
   int rank{0};                          // the target's place in `order`; 0 is the top part
   std::size_t target{0};                // order[rank]
   std::int64_t inside{0};               // parts whose centre lies in the bin
-  double deepest_penetration{0};        // m, at rest
-  double simulated_time{0};             // s, of filling
+  /// `visible`: the share of the target's surface facing the approach that is seen from it
+  /// (VisibleShare), and whether it reaches the bin's visible_share; a part not seen is no
+  /// target. Always seen for `top` and `all`.
+  double visible_share{1};
+  bool seen{true};
+  double deepest_penetration{0};  // m, at rest
+  double simulated_time{0};       // s, of filling
   bool from_cache{false};
   double seconds{0};  // wall time of the fill, cache look-up included
 };
@@ -42,6 +47,12 @@ int BinTargets(const TaskSpec& task);
 /// have a bin and 0 <= rank < BinTargets(task) (GE_DEMAND).
 TaskSpec PickFromBin(const TaskSpec& task, std::uint64_t fill_seed, int rank,
                      const std::string& cache_dir, BinPick* pick);
+
+/// Of the part's surface that faces the approach (its triangles whose outward normal points
+/// against task.approach.direction), the share, by area, seen from the approach: rays from
+/// it back against the direction meet no neighbour and no fixed box or mesh (planes are
+/// left out). Four points a triangle, at the centres of its quarters.
+double VisibleShare(const TaskSpec& task);
 
 /// The pile as a run records it: the fill, every part's pose (x, y, z in m, quaternion w, x,
 /// y, z) and which one was the target, so that the episodes can be rebuilt from the store.
