@@ -6,17 +6,10 @@
 #include "ge/core/task_spec.h"
 #include "ge/pipeline/evaluation.h"
 #include "gtest/gtest.h"
+#include "reference_gripper.h"
 
 namespace ge::pipeline {
 namespace {
-
-GripperDesign Reference(const std::string& name) {
-  for (const GripperDesign& g : ReferenceGrippers()) {
-    if (g.name == name) return g;
-  }
-  ADD_FAILURE() << name;
-  return {};
-}
 
 // Six rotor caps in a 200 x 150 mm bin, for time: a smaller pile than the task's, but a pile.
 TaskSpec PickEveryPart(std::int64_t samples) {

@@ -5,18 +5,11 @@
 #include "ge/store/store.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "reference_gripper.h"
 #include "temp_files.h"
 
 namespace ge::pipeline {
 namespace {
-
-GripperDesign Reference(const std::string& name) {
-  for (const GripperDesign& g : ReferenceGrippers()) {
-    if (g.name == name) return g;
-  }
-  ADD_FAILURE() << name;
-  return {};
-}
 
 // The table scene's cylinder alone on the table.
 TaskSpec LoneCylinder(std::int64_t samples) {
