@@ -194,7 +194,7 @@ BinFill Drop(const TaskSpec& task, std::uint64_t seed, const std::string& cache_
       std::snprintf(what, sizeof what,
                     "%s: bin: the pile did not come to rest within bin.fill.settle_time (%g s) "
                     "of dropping part %lld of %lld",
-                    bin.location.c_str(), bin.fill.settle_time, static_cast<long long>(k + 1),
+                    bin.location.c_str(), bin.fill.settle_time, static_cast<long long>(k) + 1,
                     static_cast<long long>(bin.fill.count));
       throw InputError(what);
     }

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -19,9 +18,8 @@ TaskSpec BinTask(const std::string& name) {
 bool SamePoses(const BinFill& a, const BinFill& b) {
   if (a.X_WO.size() != b.X_WO.size()) return false;
   for (std::size_t i = 0; i < a.X_WO.size(); ++i) {
-    if (std::memcmp(a.X_WO[i].matrix().data(), b.X_WO[i].matrix().data(), sizeof(double) * 16)) {
-      return false;
-    }
+    // Equal values, element by element: no rounding anywhere.
+    if (!(a.X_WO[i].matrix().array() == b.X_WO[i].matrix().array()).all()) return false;
   }
   return true;
 }
