@@ -235,6 +235,9 @@ class Store::Impl {
 
   // Read-only: nothing is written in or beside the file, and an empty one is no store.
   void Initialize(bool read_only);
+  // Reads every page (PRAGMA quick_check): a damaged page is found at once, not when some
+  // later query happens to read it, or never.
+  void CheckIntact();
   void PrepareStatements();
 
   const std::string& path() const { return path_; }
@@ -353,6 +356,7 @@ void Store::Impl::Initialize(bool read_only) {
   }
   Check(sqlite3_busy_timeout(db_.get(), kBusyTimeoutMs), "setting the busy timeout");
   const Layout layout = Inspect();
+  if (layout != Layout::kEmpty) CheckIntact();
   if (read_only) {
     if (layout == Layout::kEmpty) ThrowInputError({path_}, "empty file: not a gripper-eval store");
     Exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
@@ -388,6 +392,14 @@ void Store::Impl::Initialize(bool read_only) {
     Exec("COMMIT", doing);
   }
   PrepareStatements();
+}
+
+void Store::Impl::CheckIntact() {
+  const char* doing = "checking the store's pages";
+  const StatementPtr s = Prepare("PRAGMA quick_check(1)");
+  if (!Step(s.get(), doing)) Fail(doing);
+  const std::string verdict = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0));
+  if (verdict != "ok") ThrowInputError({path_}, "the store is damaged (" + verdict + ")");
 }
 
 void Store::Impl::PrepareStatements() {
