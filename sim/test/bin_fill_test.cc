@@ -26,15 +26,21 @@ bool SamePoses(const BinFill& a, const BinFill& b) {
 
 class BinFillTest : public ::testing::Test {
  protected:
-  // Six of the task's twelve caps, for time; the cache keeps the caps' decomposition, and
-  // the first fill.
+  // Six of the task's twelve caps, for time. The cache keeps the caps' decomposition between
+  // the tests' processes; its fills are removed first, so that this one is computed.
   static void SetUpTestSuite() {
     rotorcap_ = new TaskSpec(BinTask("bin_rotorcap"));
     rotorcap_->bin->fill.count = kParts;
-    std::filesystem::remove_all(Cache());
+    RemoveCachedFills();
     first_ = new BinFill(FillBin(*rotorcap_, 1, Cache()));
   }
   static std::string Cache() { return ::testing::TempDir() + "/bin_fill_cache"; }
+  static void RemoveCachedFills() {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(Cache(), ec)) {
+      if (entry.path().filename().string().rfind("bin-", 0) == 0) std::filesystem::remove(entry);
+    }
+  }
   static constexpr std::size_t kParts = 6;
   static void TearDownTestSuite() {
     delete rotorcap_;
@@ -64,9 +70,7 @@ TEST_F(BinFillTest, TheSameSeedGivesTheSamePileBitForBitInAnyThreadAndFromTheCac
   EXPECT_TRUE(SamePoses(*first_, cached));
   EXPECT_EQ(cached.deepest_penetration, first_->deepest_penetration);
   // Computed again, in another thread, with the decomposition from the cache only.
-  for (const auto& entry : std::filesystem::directory_iterator(Cache())) {
-    if (entry.path().filename().string().rfind("bin-", 0) == 0) std::filesystem::remove(entry);
-  }
+  RemoveCachedFills();
   BinFill other_thread;
   std::thread t([&] { other_thread = FillBin(*rotorcap_, 1, Cache()); });
   t.join();
