@@ -57,7 +57,10 @@ TEST(BinPickTest, PickOrderPutsTheHighestPartInTheBinFirst) {
 }
 
 TEST(BinPickTest, ABuriedPartHasNoReachableTargetAndTheTopOneHasSome) {
-  const TaskSpec task = PickEveryPart(300);
+  TaskSpec task = PickEveryPart(300);
+  // What is asked is the planner's; the episodes, which cost a second each in a pile, end at
+  // once. (FillBin keys on the simulation's step settings, not on max_time.)
+  task.simulation.max_time = 0.05;
   EvaluationOptions options;
   options.seed = 2;
   options.threads = 2;
@@ -97,6 +100,7 @@ TEST(BinPickTest, APartIsSeenFromAboveAsMuchAsNothingCoversIt) {
   EXPECT_LT(least->visible_share, parts[0].visible_share - 0.2);
   // With the least share halfway between, the top part is a target and that one is not.
   pile.bin->params.visible_share = (least->visible_share + parts[0].visible_share) / 2;
+  pile.simulation.max_time = 0.05;  // the targets are asked for, not the episodes' verdicts
   EvaluationOptions options;
   options.seed = 2;
   options.cache_dir = cache;
