@@ -231,7 +231,14 @@ void ReferenceCell(const std::string& task_name, const std::string& gripper_name
 
 // (e) The mean cost of an episode (ms) over the first `episodes` filtered targets of seed 1
 // for jaw d, each simulated straight in, on one core.
-double EpisodeMs(const ge::TaskSpec& task, int episodes) {
+// The cost of the first `episodes` filtered targets' episodes (jaw d, straight in), and
+// their verdicts (outcome and reason).
+struct EpisodeCost {
+  double ms{0};  // per episode
+  std::vector<std::pair<ge::Outcome, ge::FailureReason>> verdicts;
+};
+
+EpisodeCost Episodes(const ge::TaskSpec& task, int episodes) {
   const ge::GripperDesign gripper =
       ge::LoadGripperFile(std::string(GE_SOURCE_DIR) + "/data/grippers/d_square.yaml");
   const ge::pipeline::GraspDatabases db =
@@ -239,9 +246,14 @@ double EpisodeMs(const ge::TaskSpec& task, int episodes) {
   const ge::sim::SimModel model(task, gripper, ge::DefaultCacheDir());
   ge::sim::SimWorkspace ws(model);
   const int n = std::min(episodes, static_cast<int>(db.filtered_targets.size()));
+  EpisodeCost cost;
   const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < n; ++i) ws.Run(db.filtered_targets[static_cast<std::size_t>(i)]);
-  return n > 0 ? 1e3 * Seconds(start) / n : 0.0;
+  for (int i = 0; i < n; ++i) {
+    const ge::EpisodeRecord r = ws.Run(db.filtered_targets[static_cast<std::size_t>(i)]).record;
+    cost.verdicts.emplace_back(r.outcome, r.reason);
+  }
+  cost.ms = n > 0 ? 1e3 * Seconds(start) / n : 0.0;
+  return cost;
 }
 
 // A bin of `parts` rotor caps (the task's bin, filled with seed 1), its top part the target.
@@ -307,12 +319,25 @@ int main() {
   }
   std::printf(
       "\n(e) a bin of rotor caps (fill 1, the top part the target, jaw d): ms per episode,\n"
-      "    straight in, against the belt scene's (three caps) with the same jaw\n");
-  const double belt = EpisodeMs(DataTask("belt_rotorcap"), 40);
+      "    straight in, against the belt scene's (three caps) with the same jaw; the pile\n"
+      "    asleep (the default), and at 12 parts awake too, with the verdicts both give\n");
+  const double belt = Episodes(DataTask("belt_rotorcap"), 40).ms;
   std::printf("belt_rotorcap    %8.2f ms\n", belt);
+  std::printf("%-12s %10s %7s\n", "bin", "ms", "x belt");
   for (const int parts : {1, 4, 8, 12, 20}) {
-    const double ms = EpisodeMs(RotorCapBin(parts), 40);
-    std::printf("bin, %2d parts    %8.2f ms  %5.2fx\n", parts, ms, ms / belt);
+    const EpisodeCost asleep = Episodes(RotorCapBin(parts), 40);
+    std::printf("%2d parts     %10.2f %7.2f\n", parts, asleep.ms, asleep.ms / belt);
+    if (parts != 12) continue;
+    // The same episodes with the whole pile awake: what sleeping saves, and what it changes.
+    ge::TaskSpec awake_bin = RotorCapBin(parts);
+    awake_bin.simulation.sleep = false;
+    const EpisodeCost awake = Episodes(awake_bin, 40);
+    int same = 0;
+    for (std::size_t i = 0; i < awake.verdicts.size(); ++i) {
+      same += asleep.verdicts[i] == awake.verdicts[i] ? 1 : 0;
+    }
+    std::printf("12, awake    %10.2f %7.2f  same verdict in %d of %zu episodes\n", awake.ms,
+                awake.ms / belt, same, awake.verdicts.size());
   }
   return 0;
 }

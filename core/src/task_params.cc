@@ -173,6 +173,7 @@ std::vector<ParamField<SimParams>> SimFields() {
           "rolling_friction", &P::rolling_friction,
           [](const P& p) { return p.rolling_friction >= 0 && p.rolling_friction < 0.05; },
           "be in [0, 0.05) m"),
+      BoolField("sleep", &P::sleep),
   };
 }
 

@@ -35,8 +35,8 @@ TEST(ParamsTest, DefaultsValidate) {
 }
 
 TEST(ParamsTest, EverySimParamsFieldIsDescribed) {
-  // 27 members, SimParams' whole list: a new member needs a key in the task file.
-  EXPECT_EQ(SimParams::Spec().fields.size(), 27u);
+  // 28 members, SimParams' whole list: a new member needs a key in the task file.
+  EXPECT_EQ(SimParams::Spec().fields.size(), 28u);
 }
 
 // Outside a file, a message names the field as the file would and quotes the value in the

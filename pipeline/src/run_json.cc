@@ -79,6 +79,7 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
           {"friction_model", "geometric mean of the jaw's and the part's coefficients"},
           {"contact_threshold_m", p.contact_threshold},
           {"rolling_friction_m", p.rolling_friction},
+          {"sleep", p.sleep},
           {"jaws", "held by their guides: they slide, never turn"},
           {"convergence_check",
            "the 1/240 s step was checked against 1/480 s on the table scene (N = 500, grippers "

@@ -13,6 +13,12 @@ constexpr btScalar kGuideErp = 0.8f;
 constexpr double kStill = 0.001;       // m, at a body's farthest point...
 constexpr double kStillWindow = 0.25;  // ...over this long (s)
 
+// How far a body's farthest point, `reach` from its centre, got from X_a to X_b (m), at most.
+double Motion(const btTransform& X_a, const btTransform& X_b, double reach) {
+  const btScalar turn = (X_a.inverse() * X_b).getRotation().getAngle();
+  return (X_b.getOrigin() - X_a.getOrigin()).length() + turn * reach;
+}
+
 }  // namespace
 
 // The linkage of a parallel gripper: both jaws open and close by the same amount relative
@@ -58,7 +64,7 @@ class JawCoupling : public btTypedConstraint {
 EpisodeWorld::EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shapes,
                            const Eigen::Isometry3d& X_WGpre, double opening)
     : touch_distance(m.params.touch_distance) {
-  AddScene(m, shapes);
+  AddScene(m, shapes, m.pile && m.params.sleep);
   AddGripper(m, shapes, X_WGpre, opening);
   free_bodies = {object, jaws[0], jaws[1]};
   free_bodies.insert(free_bodies.end(), neighbours.begin(), neighbours.end());
@@ -66,12 +72,12 @@ EpisodeWorld::EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shape
 
 EpisodeWorld::EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shapes)
     : touch_distance(m.params.touch_distance) {
-  AddScene(m, shapes);
+  AddScene(m, shapes, false);
   free_bodies = {object};
   free_bodies.insert(free_bodies.end(), neighbours.begin(), neighbours.end());
 }
 
-void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes) {
+void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes, bool sleep) {
   const SimParams& p = m.params;
   // Contacts from the separating-axis test, between every two hulls: clipping along GJK's
   // normal (Bullet's default) gave a part pressed into a cutout's V groove 5-7 mm of depth, a
@@ -95,11 +101,16 @@ void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shap
   }
   object = Add(shapes.object(), ToBt(m.X_WO_rest * m.object.X_OP), m.object.mass,
                ToBt(m.object.inertia_P), m.object.friction);
+  starts_.push_back({object->getWorldTransform(), m.object.reach, false});
   for (size_t i = 0; i < m.neighbours.size(); ++i) {
     const BodySpec& n = m.neighbours[i];
     X_WN0.push_back(m.X_WN[i] * n.X_OP);
-    neighbours.push_back(
-        Add(shapes.neighbour(i), ToBt(X_WN0.back()), n.mass, ToBt(n.inertia_P), n.friction));
+    // A sleeper is fixed (no mass) until woken: Bullet's own deactivation wakes a whole
+    // island, and the parts of a pile whose boxes overlap are all one island.
+    if (sleep) sleepers_.push_back({n.mass, ToBt(n.inertia_P), true});
+    neighbours.push_back(Add(shapes.neighbour(i), ToBt(X_WN0.back()), sleep ? 0 : n.mass,
+                             sleep ? btVector3(0, 0, 0) : ToBt(n.inertia_P), n.friction));
+    starts_.push_back({neighbours.back()->getWorldTransform(), n.reach, false});
   }
   if (p.rolling_friction > 0) {
     for (btRigidBody* body : neighbours) body->setRollingFriction(btScalar(p.rolling_friction));
@@ -114,9 +125,7 @@ int StepUntilStill(EpisodeWorld* w, const std::vector<const BodySpec*>& specs, c
   std::vector<btTransform> before;  // the bodies at the window's start
   const auto still = [&] {
     for (std::size_t i = 0; i < specs.size(); ++i) {
-      const btTransform& now = w->free_bodies[i]->getWorldTransform();
-      const btScalar turn = (before[i].inverse() * now).getRotation().getAngle();
-      if ((now.getOrigin() - before[i].getOrigin()).length() + turn * specs[i]->reach >= kStill) {
+      if (Motion(before[i], w->free_bodies[i]->getWorldTransform(), specs[i]->reach) >= kStill) {
         return false;
       }
     }
@@ -204,6 +213,57 @@ void EpisodeWorld::Step(const Eigen::Isometry3d& X_WG, double jaw_speed, double 
   sliders[1]->setTargetLinMotorVelocity(jaw_speed);
   base->getMotionState()->setWorldTransform(ToBt(X_WG));
   world.stepSimulation(dt, 0);
+  if (Sleeping() > 0) WakeTouched();
+}
+
+int EpisodeWorld::Sleeping() const {
+  return static_cast<int>(
+      std::count_if(sleepers_.begin(), sleepers_.end(), [](const Sleeper& s) { return s.asleep; }));
+}
+
+// A sleeper wakes before anything moving can touch it, once their boxes overlap: Bullet finds
+// a contact only a step after the bodies meet, which at the approach's speed is 4 mm deep
+// against a body fixed for that step; and a jaw turns only with the base (no inertia), so a
+// contact between a jaw and a fixed body with rolling friction has a row that nothing can
+// move, which Bullet divides by zero. The part and the neighbours stir once they have moved
+// by kStill: less is a part of a pile at rest, which rocks in place for as long as it is
+// simulated and leaves its neighbours asleep.
+void EpisodeWorld::WakeTouched() {
+  std::vector<const btRigidBody*> stirring{base, jaws[0], jaws[1]};
+  for (std::size_t i = 0; i < starts_.size(); ++i) {
+    const btRigidBody* body = i == 0 ? object : neighbours[i - 1];
+    if (i > 0 && sleepers_[i - 1].asleep) continue;
+    Start& s = starts_[i];
+    s.moved = s.moved || Motion(s.X_W, body->getWorldTransform(), s.reach) >= kStill;
+    if (s.moved) stirring.push_back(body);
+  }
+  std::vector<int> woken;
+  for (int n = 0; n < static_cast<int>(neighbours.size()); ++n) {
+    if (!sleepers_[n].asleep) continue;
+    btVector3 lo, hi;
+    neighbours[n]->getAabb(lo, hi);
+    for (const btRigidBody* body : stirring) {
+      btVector3 body_lo, body_hi;
+      body->getAabb(body_lo, body_hi);
+      if (TestAabbAgainstAabb2(lo, hi, body_lo, body_hi)) {
+        woken.push_back(n);
+        break;
+      }
+    }
+  }
+  for (const int n : woken) {
+    btRigidBody* body = neighbours[n];
+    world.removeRigidBody(body);
+    body->setMassProps(btScalar(sleepers_[n].mass), sleepers_[n].inertia);
+    body->updateInertiaTensor();
+    world.addRigidBody(body);
+    sleepers_[n].asleep = false;
+  }
+}
+
+int EpisodeWorld::NeighbourIndex(const btCollisionObject* o) const {
+  const auto it = std::find(neighbours.begin(), neighbours.end(), o);
+  return it == neighbours.end() ? -1 : static_cast<int>(it - neighbours.begin());
 }
 
 // The closing travel of the coupled jaws: each slider's position is its jaw's half opening.
@@ -230,9 +290,7 @@ bool EpisodeWorld::IsFixed(const btCollisionObject* o) const {
   return std::count(fixed.begin(), fixed.end(), o) > 0;
 }
 
-bool EpisodeWorld::IsNeighbour(const btCollisionObject* o) const {
-  return std::find(neighbours.begin(), neighbours.end(), o) != neighbours.end();
-}
+bool EpisodeWorld::IsNeighbour(const btCollisionObject* o) const { return NeighbourIndex(o) >= 0; }
 
 std::string EpisodeWorld::Name(const btCollisionObject* o) const {
   if (o == object) return "the part";

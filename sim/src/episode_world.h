@@ -45,6 +45,8 @@ struct EpisodeWorld {
   bool IsNeighbour(const btCollisionObject* o) const;
   // "the part", "jaw 1", "neighbour 2", "a fixed obstacle", ... for the note.
   std::string Name(const btCollisionObject* o) const;
+  // The neighbours still asleep (SimParams::sleep).
+  int Sleeping() const;
 
   btDefaultCollisionConfiguration config;
   ContactAlgorithms contact_algorithms{&config};
@@ -67,12 +69,32 @@ struct EpisodeWorld {
   double touch_distance{0};  // m
 
  private:
+  // A neighbour of a pile that sleeps: a fixed body until woken, then its own.
+  struct Sleeper {
+    double mass;
+    btVector3 inertia;
+    bool asleep;
+  };
+  // A free body's start and how far it may move before it wakes what it touches.
+  struct Start {
+    btTransform X_W;
+    double reach;
+    bool moved;
+  };
+
   btRigidBody* Add(btCollisionShape* shape, const btTransform& X, double mass,
                    const btVector3& inertia, double friction);
-  // The environment, the part and the neighbours at their rest poses.
-  void AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes);
+  // The environment, the part and the neighbours at their rest poses; the neighbours
+  // asleep if `sleep`.
+  void AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes, bool sleep);
+  // Wakes each sleeping neighbour that the gripper, or a body that has moved, may touch.
+  void WakeTouched();
+  int NeighbourIndex(const btCollisionObject* o) const;  // or -1
   void AddGripper(const SimModel::Data& m, const WorkspaceShapes& shapes,
                   const Eigen::Isometry3d& X_WGpre, double opening);
+
+  std::vector<Sleeper> sleepers_;  // one per neighbour when the pile sleeps, else none
+  std::vector<Start> starts_;      // the part's, then each neighbour's
 };
 
 // Steps `w` until none of its first specs.size() free bodies (the part, then the neighbours,

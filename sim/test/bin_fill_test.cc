@@ -26,12 +26,12 @@ bool SamePoses(const BinFill& a, const BinFill& b) {
 
 class BinFillTest : public ::testing::Test {
  protected:
-  // Six of the task's twelve caps, for time. The cache keeps the caps' decomposition between
-  // the tests' processes; its fills are removed first, so that this one is computed.
+  // Six of the task's twelve caps, for time. The cache keeps the caps' decomposition and the
+  // first fill between the tests' processes (each test is one), so that each fill is
+  // computed once, as the test of the cache needs.
   static void SetUpTestSuite() {
     rotorcap_ = new TaskSpec(BinTask("bin_rotorcap"));
     rotorcap_->bin->fill.count = kParts;
-    RemoveCachedFills();
     first_ = new BinFill(FillBin(*rotorcap_, 1, Cache()));
   }
   static std::string Cache() { return ::testing::TempDir() + "/bin_fill_cache"; }
@@ -54,7 +54,6 @@ BinFill* BinFillTest::first_ = nullptr;
 
 TEST_F(BinFillTest, EveryPartSettlesInsideTheBinWithoutSinkingIntoAnother) {
   ASSERT_EQ(first_->X_WO.size(), kParts);
-  EXPECT_FALSE(first_->from_cache);
   const Eigen::Vector3d com = rotorcap_->object.mass_properties.com;
   for (const Eigen::Isometry3d& X_WO : first_->X_WO) {
     EXPECT_TRUE(rotorcap_->bin->Inside(X_WO * com)) << (X_WO * com).transpose();
@@ -65,17 +64,18 @@ TEST_F(BinFillTest, EveryPartSettlesInsideTheBinWithoutSinkingIntoAnother) {
 }
 
 TEST_F(BinFillTest, TheSameSeedGivesTheSamePileBitForBitInAnyThreadAndFromTheCache) {
-  const BinFill cached = FillBin(*rotorcap_, 1, Cache());
-  EXPECT_TRUE(cached.from_cache);
-  EXPECT_TRUE(SamePoses(*first_, cached));
-  EXPECT_EQ(cached.deepest_penetration, first_->deepest_penetration);
-  // Computed again, in another thread, with the decomposition from the cache only.
+  // Computed again, in another thread, with the decomposition from the cache only; then
+  // read back from the cache that this fill wrote.
   RemoveCachedFills();
   BinFill other_thread;
   std::thread t([&] { other_thread = FillBin(*rotorcap_, 1, Cache()); });
   t.join();
   EXPECT_FALSE(other_thread.from_cache);
   EXPECT_TRUE(SamePoses(*first_, other_thread));
+  const BinFill cached = FillBin(*rotorcap_, 1, Cache());
+  EXPECT_TRUE(cached.from_cache);
+  EXPECT_TRUE(SamePoses(*first_, cached));
+  EXPECT_EQ(cached.deepest_penetration, first_->deepest_penetration);
 }
 
 TEST_F(BinFillTest, AnotherSeedGivesAnotherPile) {

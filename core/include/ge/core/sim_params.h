@@ -39,6 +39,9 @@ struct SimParams {
   // resists rolling at a contact, times the other body's friction. Bullet's contacts have
   // none, so a cap on its side rolls on for as long as it is simulated; parts in a bin need it.
   double rolling_friction{0};
+  // A bin's resting parts sleep through an episode, fixed where they lie and costing
+  // nothing, until the gripper, or a body that has moved by 1 mm, touches them.
+  bool sleep{true};
 
   /// The fields as a task file names them, with their checks.
   static const ParamSpec<SimParams>& Spec();
