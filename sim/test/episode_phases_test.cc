@@ -5,6 +5,7 @@
 
 #include "bullet_shapes.h"
 #include "ge/core/geometry.h"
+#include "ge/core/gripper.h"
 #include "ge/metrics/wrench_quality.h"
 #include "gtest/gtest.h"
 #include "table_scene.h"
@@ -139,6 +140,41 @@ TEST(MeasureTest, IMaxSplitsInterferenceFromSuccessAtTheLimit) {
   EXPECT_EQ(RunLid(task, &X_WN_end).record.outcome, Outcome::kSuccess);
   task.thresholds.i_max = std::nextafter(interference, 0.0);
   EXPECT_EQ(RunLid(task, &X_WN_end).record.outcome, Outcome::kInterference);
+}
+
+// In a pile, a neighbour sleeps (fixed, no mass) until a body that may touch it stirs: the
+// part once it has moved by 1 mm, whose box overlaps the cube beside it, then the gripper,
+// whose box comes over the far cube. Before that, steps wake nothing.
+TEST(SleepTest, APilesPartsSleepUntilAMovedPartOrTheGripperComesNear) {
+  TaskSpec task = TableTask(0.5);
+  task.neighbours.push_back(Cube({0, 0.031, 0.01}, 0.1));  // 1 mm beside the part
+  task.neighbours.push_back(Cube({0.1, 0.1, 0.01}, 0.1));  // far from it
+  const SimModel model(task, Flat(0.5, 50), "");
+  SimModel::Data pile = model.data();
+  pile.pile = true;
+  const WorkspaceShapes shapes(pile);
+  EpisodeWorld w(pile, shapes, Eigen::Translation3d(0, 0, 0.3) * TopGrasp().X_OG, 0.06);
+  const Eigen::Isometry3d X_WG_far = Eigen::Translation3d(0, 0, 0.3) * TopGrasp().X_OG;
+  for (int k = 0; k < 10; ++k) w.Step(X_WG_far, 0, pile.params.time_step);
+  EXPECT_EQ(w.Sleeping(), 2);
+  EXPECT_EQ(w.neighbours[0]->getInvMass(), 0);
+
+  btTransform X = w.object->getWorldTransform();
+  X.getOrigin() += btVector3(0.002, 0, 0);
+  w.object->setWorldTransform(X);
+  w.Step(X_WG_far, 0, pile.params.time_step);
+  EXPECT_EQ(w.Sleeping(), 1);
+  EXPECT_FLOAT_EQ(w.neighbours[0]->getInvMass(), 10);  // 0.1 kg, its own again
+  EXPECT_EQ(w.neighbours[1]->getInvMass(), 0);
+
+  // The base moved onto the far cube (a kinematic body goes where it is told at once).
+  w.Step(Eigen::Translation3d(0.1, 0.1, 0.01) * X_GBase(pile.gripper).inverse(), 0,
+         pile.params.time_step);
+  EXPECT_EQ(w.Sleeping(), 0);
+  // Asleep or not, a pile's parts are measured from their start: the far cube has not moved.
+  EXPECT_LT((FromBt(w.neighbours[1]->getWorldTransform()).translation() - w.X_WN0[1].translation())
+                .norm(),
+            1e-4);
 }
 
 }  // namespace
