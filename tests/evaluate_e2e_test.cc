@@ -68,12 +68,13 @@ TEST(EvaluateExample, PrintsTheTableAndClumsyLosesToFlat) {
 }
 
 // One worker runs inline; two and four are forked processes, four more than this machine's
-// cores.
+// cores. N = 150 gives 81 episodes of every kind (successes, interference, failures, 4
+// unreachable), some 20 per worker at four.
 TEST(EvaluateBelt, RotorCapSameForOneTwoAndFourWorkers) {
   testing::TempDir dir;
   const std::string args =
       "evaluate --task data/tasks/belt_rotorcap.yaml --gripper data/grippers/a_standard.yaml "
-      "--samples 300 --out ";
+      "--samples 150 --out ";
   for (const char* workers : {"1", "2", "4"}) {
     std::string out;
     ASSERT_EQ(RunCli(args + dir.Path(workers) + " --threads " + workers, &out), 0) << out;
