@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "ge/core/approach_spec.h"
 #include "ge/core/capture_settings.h"
@@ -94,11 +95,13 @@ const ParamSpec<Thresholds>& Thresholds::Spec() {
 
 namespace {
 
-// The simulation's fields in the order of SimParams; every one can be set in a task file.
-std::vector<ParamField<SimParams>> SimFields() {
+constexpr char kPositive[] = "be positive";
+constexpr char kZeroOrMore[] = "be zero or more";
+
+// The simulation's fields for its step and phases (approach, close, settle, lift, hold), in
+// the order of SimParams.
+std::vector<ParamField<SimParams>> PhaseFields() {
   using P = SimParams;
-  constexpr char kPositive[] = "be positive";
-  constexpr char kZeroOrMore[] = "be zero or more";
   return {
       NumberField(
           "time_step", &P::time_step,
@@ -135,6 +138,13 @@ std::vector<ParamField<SimParams>> SimFields() {
       BoolField("shake", &P::shake),
       NumberField(
           "max_time", &P::max_time, [](const P& p) { return p.max_time > 0; }, kPositive),
+  };
+}
+
+// The rest, in the order of SimParams: the verdict's limits, the contacts and the bodies.
+std::vector<ParamField<SimParams>> BodyFields() {
+  using P = SimParams;
+  return {
       LengthField(
           "slip_limit", &P::slip_limit, [](const P& p) { return p.slip_limit > 0; }, kPositive),
       NumberField(
@@ -175,6 +185,13 @@ std::vector<ParamField<SimParams>> SimFields() {
           "be in [0, 0.05) m"),
       BoolField("sleep", &P::sleep),
   };
+}
+
+// Every simulation field, in the order of SimParams; every one can be set in a task file.
+std::vector<ParamField<SimParams>> SimFields() {
+  std::vector<ParamField<SimParams>> fields = PhaseFields();
+  for (ParamField<SimParams>& f : BodyFields()) fields.push_back(std::move(f));
+  return fields;
 }
 
 }  // namespace
