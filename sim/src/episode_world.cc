@@ -261,11 +261,6 @@ void EpisodeWorld::WakeTouched() {
   }
 }
 
-int EpisodeWorld::NeighbourIndex(const btCollisionObject* o) const {
-  const auto it = std::find(neighbours.begin(), neighbours.end(), o);
-  return it == neighbours.end() ? -1 : static_cast<int>(it - neighbours.begin());
-}
-
 // The closing travel of the coupled jaws: each slider's position is its jaw's half opening.
 double EpisodeWorld::JawTravel() const {
   auto half_opening = [](const btSliderConstraint& slider) -> double {
@@ -290,7 +285,9 @@ bool EpisodeWorld::IsFixed(const btCollisionObject* o) const {
   return std::count(fixed.begin(), fixed.end(), o) > 0;
 }
 
-bool EpisodeWorld::IsNeighbour(const btCollisionObject* o) const { return NeighbourIndex(o) >= 0; }
+bool EpisodeWorld::IsNeighbour(const btCollisionObject* o) const {
+  return std::find(neighbours.begin(), neighbours.end(), o) != neighbours.end();
+}
 
 std::string EpisodeWorld::Name(const btCollisionObject* o) const {
   if (o == object) return "the part";

@@ -75,7 +75,8 @@ struct EpisodeWorld {
     btVector3 inertia;
     bool asleep;
   };
-  // A free body's start and how far it may move before it wakes what it touches.
+  // A free body's start, its reach (for how far its farthest point got), and whether it has
+  // moved by kStill since: then it wakes the sleepers near it.
   struct Start {
     btTransform X_W;
     double reach;
@@ -89,7 +90,6 @@ struct EpisodeWorld {
   void AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes, bool sleep);
   // Wakes each sleeping neighbour that the gripper, or a body that has moved, may touch.
   void WakeTouched();
-  int NeighbourIndex(const btCollisionObject* o) const;  // or -1
   void AddGripper(const SimModel::Data& m, const WorkspaceShapes& shapes,
                   const Eigen::Isometry3d& X_WGpre, double opening);
 
