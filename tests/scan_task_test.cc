@@ -56,11 +56,12 @@ TEST(ScanTask, AJawInTheScannedMugIsRejectedAndFreeSpaceAboveTheTableIsNot) {
                   .PoseIsValid(mug, bare.X_WO * mug.X_OG));
 }
 
+// N = 100 gives 86 episodes: enough to see the run complete on the map, at half the time.
 TEST(ScanTask, EvaluateCompletesAndTheReportNamesTheMap) {
   testing::TempDir dir;
   const testing::RunResult r = testing::RunTool(
       std::string("evaluate --task ") + kTask +
-      " --gripper data/grippers/a_standard.yaml --samples 300 --out " + dir.Path("scan"));
+      " --gripper data/grippers/a_standard.yaml --samples 100 --out " + dir.Path("scan"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("scanned map"), std::string::npos) << r.output;
   const nlohmann::json report =
