@@ -325,13 +325,13 @@ int main() {
   std::printf("belt_rotorcap    %8.2f ms\n", belt);
   std::printf("%-12s %10s %7s\n", "bin", "ms", "x belt");
   for (const int parts : {1, 4, 8, 12, 20}) {
-    const EpisodeCost asleep = Episodes(RotorCapBin(parts), 40);
+    ge::TaskSpec bin = RotorCapBin(parts);
+    const EpisodeCost asleep = Episodes(bin, 40);
     std::printf("%2d parts     %10.2f %7.2f\n", parts, asleep.ms, asleep.ms / belt);
     if (parts != 12) continue;
     // The same episodes with the whole pile awake: what sleeping saves, and what it changes.
-    ge::TaskSpec awake_bin = RotorCapBin(parts);
-    awake_bin.simulation.sleep = false;
-    const EpisodeCost awake = Episodes(awake_bin, 40);
+    bin.simulation.sleep = false;
+    const EpisodeCost awake = Episodes(bin, 40);
     int same = 0;
     for (std::size_t i = 0; i < awake.verdicts.size(); ++i) {
       same += asleep.verdicts[i] == awake.verdicts[i] ? 1 : 0;
