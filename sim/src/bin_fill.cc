@@ -22,7 +22,7 @@ namespace {
 using internal::BodySpec;
 
 // Changes whenever the way a bin is filled does, so that old cache entries are not read.
-constexpr std::uint64_t kFillVersion = 3;
+constexpr std::uint64_t kFillVersion = 4;
 constexpr std::uint64_t kDropStream = 0xb1;
 
 void HashMesh(Fnv1a* h, const TriangleMesh& mesh) {

@@ -1,6 +1,7 @@
 #include "bullet_shapes.h"
 
 #include "ge/core/gripper.h"
+#include "hull_contact.h"
 
 namespace ge::sim::internal {
 
@@ -28,7 +29,7 @@ Eigen::Isometry3d FromBt(const btTransform& T) {
 
 std::unique_ptr<btConvexHullShape> MakeHull(const std::vector<Eigen::Vector3d>& points,
                                             double margin) {
-  auto shape = std::make_unique<btConvexHullShape>();
+  auto shape = std::make_unique<FeatureHull>();
   for (const Eigen::Vector3d& point : points) shape->addPoint(ToBt(point), false);
   // The margin first: the cached bounds include the margin of the moment, and with
   // Bullet's 4 cm default every piece's bounds were 4 cm too wide (two neighbouring Dolts
@@ -36,7 +37,7 @@ std::unique_ptr<btConvexHullShape> MakeHull(const std::vector<Eigen::Vector3d>& 
   shape->setMargin(margin);
   shape->recalcLocalAabb();
   // Polyhedral features give whole contact patches instead of single points.
-  shape->initializePolyhedralFeatures();
+  shape->InitializeFeatures();
   return shape;
 }
 

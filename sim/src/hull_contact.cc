@@ -5,7 +5,10 @@
 #include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
 
+#include <algorithm>
 #include <cfloat>
+#include <map>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -146,6 +149,27 @@ bool NearlyZero(const btVector3& v) {
   return !(btFabs(v.x()) > 1e-6 || btFabs(v.y()) > 1e-6 || btFabs(v.z()) > 1e-6);
 }
 
+// Whether `axis`, the cross product of unique edge i of A and unique edge j of B, may be a face
+// normal of the hulls' Minkowski difference: an arc of i holds ±axis and an arc of j holds
+// ∓axis. `mids_*` are the arcs' mid normals in the world. The axis lies on both edges' great
+// circles, so an arc holds it when it is within the arc's half angle of the arc's middle.
+bool MayMakeFace(const btVector3& axis, const EdgeArcs& arcs_a, int i, const btVector3* mids_a,
+                 const EdgeArcs& arcs_b, int j, const btVector3* mids_b) {
+  const btScalar length2 = axis.length2();
+  bool plus = false;   // an arc of A holds the axis
+  bool minus = false;  // an arc of A holds its opposite
+  for (int k = arcs_a.first(i); k < arcs_a.first(i + 1); ++k) {
+    const btScalar t = axis.dot(mids_a[k]);
+    if (t * t >= arcs_a.arc(k).cos2 * length2) (t > 0 ? plus : minus) = true;
+  }
+  if (!plus && !minus) return false;
+  for (int k = arcs_b.first(j); k < arcs_b.first(j + 1); ++k) {
+    const btScalar u = axis.dot(mids_b[k]);
+    if (u * u >= arcs_b.arc(k).cos2 * length2 && (u < 0 ? plus : minus)) return true;
+  }
+  return false;
+}
+
 // The contact between the two edges' lines through the witness points, along their common
 // normal turned to point from B to A (Bullet's edge-edge contact, with its clamps to 1e30).
 void AddEdgeContact(const btVector3& witness_a, const btVector3& witness_b, const btVector3& edge_a,
@@ -202,8 +226,8 @@ class HullHullAlgorithm : public btActivatingCollisionAlgorithm {
         manifold_->getContactBreakingThreshold() + out->m_closestPointDistanceThreshold;
     const btScalar min_distance = -1e30f;
     btVector3 sep;
-    if (FindSeparatingAxis(a, b, body0->getWorldTransform(), body1->getWorldTransform(), &sep,
-                           *out)) {
+    if (FindSeparatingAxis(a, b, body0->getWorldTransform(), body1->getWorldTransform(), &sep, *out,
+                           Arcs(body0), Arcs(body1))) {
       clip_in_.resize(0);
       btPolyhedralContactClipping::clipHullAgainstHull(
           sep, a, b, body0->getWorldTransform(), body1->getWorldTransform(),
@@ -220,6 +244,11 @@ class HullHullAlgorithm : public btActivatingCollisionAlgorithm {
 
   void getAllContactManifolds(btManifoldArray& manifolds) override {
     if (own_manifold_ && manifold_ != nullptr) manifolds.push_back(manifold_);
+  }
+
+  // A FeatureHull's arcs, else null.
+  static const EdgeArcs* Arcs(const btCollisionObjectWrapper* body) {
+    return static_cast<const EdgeArcs*>(body->getCollisionShape()->getUserPointer());
   }
 
   static const btConvexPolyhedron* Polyhedron(const btCollisionObjectWrapper* body) {
@@ -305,11 +334,91 @@ static_assert(sizeof(HullPlaneAlgorithm) <= sizeof(btConvexConvexAlgorithm));
 
 }  // namespace
 
+EdgeArcs::EdgeArcs(const btConvexPolyhedron& hull, btScalar slack) {
+  // The faces on each edge, by its vertex pair.
+  std::map<std::pair<int, int>, std::vector<int>> faces_on;
+  for (int f = 0; f < hull.m_faces.size(); ++f) {
+    const btAlignedObjectArray<int>& v = hull.m_faces[f].m_indices;
+    for (int k = 0; k < v.size(); ++k) {
+      const int v0 = v[k];
+      const int v1 = v[(k + 1) % v.size()];
+      faces_on[std::minmax(v0, v1)].push_back(f);
+    }
+  }
+  const int n = hull.m_uniqueEdges.size();
+  std::vector<std::vector<Arc>> arcs(n);
+  std::vector<bool> always(n, false);
+  for (const auto& [edge, faces] : faces_on) {
+    const btVector3 dir = (hull.m_vertices[edge.second] - hull.m_vertices[edge.first]).normalized();
+    // Bullet filed the edge under the first direction it matched; the arc goes with every
+    // direction it matches.
+    bool filed = false;
+    for (int i = 0; i < n; ++i) {
+      if (!NearlyZero(hull.m_uniqueEdges[i] - dir) && !NearlyZero(hull.m_uniqueEdges[i] + dir)) {
+        continue;
+      }
+      filed = true;
+      if (faces.size() != 2) {
+        always[i] = true;
+        continue;
+      }
+      const btScalar* p0 = hull.m_faces[faces[0]].m_plane;
+      const btScalar* p1 = hull.m_faces[faces[1]].m_plane;
+      const btVector3 n0(p0[0], p0[1], p0[2]);
+      const btVector3 n1(p1[0], p1[1], p1[2]);
+      const btVector3 mid = n0 + n1;
+      const btScalar half = btScalar(0.5) * n0.angle(n1);
+      if (!(mid.length2() > SIMD_EPSILON) || half + slack >= SIMD_HALF_PI) {
+        always[i] = true;
+        continue;
+      }
+      const btScalar c = btCos(half + slack);
+      arcs[i].push_back({mid.normalized(), c * c});
+    }
+    if (!filed) always.assign(n, true);  // an edge Bullet's directions miss: prune nothing
+  }
+  // Directions within 0.02 rad of each other (a turned part's axial edges, say) pool their
+  // arcs: an edge pair outside its own arcs can otherwise win by a rounding error over its
+  // near twin inside them. 0.02 rad is the least that made the test's answers Bullet's on
+  // 20 000 overlapping pairs of a rotor cap's hulls.
+  constexpr btScalar kParallel = 0.02f;
+  first_.push_back(0);
+  for (int i = 0; i < n; ++i) {
+    bool pruned = true;
+    for (int k = 0; k < n && pruned; ++k) {
+      if (hull.m_uniqueEdges[i].cross(hull.m_uniqueEdges[k]).length2() >= kParallel * kParallel) {
+        continue;
+      }
+      pruned = !always[k] && !arcs[k].empty();
+      if (pruned) arcs_.insert(arcs_.end(), arcs[k].begin(), arcs[k].end());
+    }
+    always_.push_back(!pruned);
+    if (!pruned) arcs_.resize(first_.back());
+    first_.push_back(static_cast<int>(arcs_.size()));
+  }
+}
+
+void FeatureHull::InitializeFeatures() {
+  initializePolyhedralFeatures();
+  arcs_ = std::make_unique<EdgeArcs>(*getConvexPolyhedron(), kArcSlack);
+  setUserPointer(arcs_.get());
+}
+
 bool FindSeparatingAxis(const btConvexPolyhedron& a, const btConvexPolyhedron& b,
                         const btTransform& X_WA, const btTransform& X_WB, btVector3* sep,
-                        btDiscreteCollisionDetectorInterface::Result& out) {
+                        btDiscreteCollisionDetectorInterface::Result& out, const EdgeArcs* arcs_a,
+                        const EdgeArcs* arcs_b) {
   thread_local std::vector<btScalar> xyz_a, xyz_b;
   thread_local btAlignedObjectArray<btVector3> edges_b;
+  thread_local std::vector<btVector3> mids_a, mids_b;
+  const bool prune = arcs_a != nullptr && arcs_b != nullptr;
+  if (prune) {
+    for (const auto& [arcs, X_W, mids] :
+         {std::tuple(arcs_a, &X_WA, &mids_a), std::tuple(arcs_b, &X_WB, &mids_b)}) {
+      mids->resize(arcs->size());
+      for (int k = 0; k < arcs->size(); ++k) (*mids)[k] = X_W->getBasis() * arcs->arc(k).mid;
+    }
+  }
   WorldVertices world_a(a, X_WA, &xyz_a);
   WorldVertices world_b(b, X_WB, &xyz_b);
   const btVector3 delta = X_WA * a.m_localCenter - X_WB * b.m_localCenter;
@@ -348,6 +457,10 @@ bool FindSeparatingAxis(const btConvexPolyhedron& a, const btConvexPolyhedron& b
     for (int j = 0; j < edges_b.size(); ++j) {
       btVector3 cross = e_a.cross(edges_b[j]);
       if (NearlyZero(cross)) continue;
+      if (prune && !arcs_a->always(i) && !arcs_b->always(j) &&
+          !MayMakeFace(cross, *arcs_a, i, mids_a.data(), *arcs_b, j, mids_b.data())) {
+        continue;
+      }
       cross = cross.normalize();
       if (!test(cross, &depth, &witness_a, &witness_b, &better)) return false;
       if (!better) continue;

@@ -42,19 +42,24 @@ bool SameBits(const btVector3& u, const btVector3& v) {
   return Bits(u.x()) == Bits(v.x()) && Bits(u.y()) == Bits(v.y()) && Bits(u.z()) == Bits(v.z());
 }
 
-std::unique_ptr<btConvexHullShape> Hull(const std::vector<btVector3>& points) {
-  auto hull = std::make_unique<btConvexHullShape>();
+std::unique_ptr<FeatureHull> Hull(const std::vector<btVector3>& points) {
+  auto hull = std::make_unique<FeatureHull>();
   for (const btVector3& p : points) hull->addPoint(p, false);
   hull->setMargin(0);
   hull->recalcLocalAabb();
-  hull->initializePolyhedralFeatures();
+  hull->InitializeFeatures();
   return hull;
 }
 
-// A jaw's piece (a box), a part's piece (a 48-sided prism, as a turned part's hulls are) and
+const EdgeArcs& Arcs(const btConvexHullShape& hull) {
+  return *static_cast<const EdgeArcs*>(hull.getUserPointer());
+}
+
+// A jaw's piece (a box), a part's piece (a 48-sided prism, as a turned part's hulls are), a
+// ball of 64 points (whose faces Bullet merges where they are within 2.6° of each other) and
 // random blobs of 8-40 points, posed near each other: touching, overlapping and apart.
-std::vector<std::unique_ptr<btConvexHullShape>> Shapes(std::mt19937* rng) {
-  std::vector<std::unique_ptr<btConvexHullShape>> shapes;
+std::vector<std::unique_ptr<FeatureHull>> Shapes(std::mt19937* rng) {
+  std::vector<std::unique_ptr<FeatureHull>> shapes;
   std::vector<btVector3> box;
   for (int i = 0; i < 8; ++i) {
     box.emplace_back(i & 1 ? 0.01f : -0.01f, i & 2 ? 0.0025f : -0.0025f, i & 4 ? 0.05f : -0.05f);
@@ -68,6 +73,12 @@ std::vector<std::unique_ptr<btConvexHullShape>> Shapes(std::mt19937* rng) {
     }
   }
   shapes.push_back(Hull(prism));
+  std::normal_distribution<float> normal(0, 1);
+  std::vector<btVector3> ball;
+  for (int i = 0; i < 64; ++i) {
+    ball.push_back(0.015f * btVector3(normal(*rng), normal(*rng), normal(*rng)).normalized());
+  }
+  shapes.push_back(Hull(ball));
   std::uniform_real_distribution<float> coordinate(-0.02f, 0.02f);
   std::uniform_int_distribution<int> count(8, 40);
   for (int s = 0; s < 6; ++s) {
@@ -88,7 +99,8 @@ btTransform RandomPose(std::mt19937* rng, float reach) {
                      btVector3(offset(*rng), offset(*rng), offset(*rng)));
 }
 
-// The whole point of the test above is to be Bullet's test, bit for bit, only faster.
+// The whole point of the test above is to be Bullet's test, bit for bit, only faster; and so
+// with the edge pairs that make no face of the Minkowski difference skipped.
 TEST(HullContactTest, FindsBulletsAxisAndContactsToTheBit) {
   std::mt19937 rng(7);
   const auto shapes = Shapes(&rng);
@@ -96,27 +108,34 @@ TEST(HullContactTest, FindsBulletsAxisAndContactsToTheBit) {
   int apart = 0;
   int edge_contacts = 0;
   for (int trial = 0; trial < 4000; ++trial) {
-    const btConvexPolyhedron& a = *shapes[trial % shapes.size()]->getConvexPolyhedron();
-    const btConvexPolyhedron& b =
-        *shapes[(trial / shapes.size()) % shapes.size()]->getConvexPolyhedron();
+    const FeatureHull& hull_a = *shapes[trial % shapes.size()];
+    const FeatureHull& hull_b = *shapes[(trial / shapes.size()) % shapes.size()];
+    const btConvexPolyhedron& a = *hull_a.getConvexPolyhedron();
+    const btConvexPolyhedron& b = *hull_b.getConvexPolyhedron();
     const btTransform X_WA = RandomPose(&rng, 0.02f);
     const btTransform X_WB = RandomPose(&rng, 0.02f);
-    btVector3 bullet_sep(0, 0, 0), our_sep(0, 0, 0);
-    Contacts bullet, ours;
+    btVector3 bullet_sep(0, 0, 0);
+    Contacts bullet;
     const bool bullet_found =
         btPolyhedralContactClipping::findSeparatingAxis(a, b, X_WA, X_WB, bullet_sep, bullet);
-    const bool found = FindSeparatingAxis(a, b, X_WA, X_WB, &our_sep, ours);
-    ASSERT_EQ(found, bullet_found) << "trial " << trial;
-    (found ? overlapping : apart) += 1;
-    if (found) {
-      ASSERT_TRUE(SameBits(our_sep, bullet_sep)) << "trial " << trial;
-    }
-    ASSERT_EQ(ours.all.size(), bullet.all.size()) << "trial " << trial;
-    for (size_t i = 0; i < ours.all.size(); ++i) {
-      EXPECT_TRUE(SameBits(ours.all[i].normal, bullet.all[i].normal)) << "trial " << trial;
-      EXPECT_TRUE(SameBits(ours.all[i].point, bullet.all[i].point)) << "trial " << trial;
-      EXPECT_EQ(Bits(ours.all[i].depth), Bits(bullet.all[i].depth));
-      ++edge_contacts;
+    (bullet_found ? overlapping : apart) += 1;
+    edge_contacts += static_cast<int>(bullet.all.size());
+    for (const bool prune : {false, true}) {
+      btVector3 our_sep(0, 0, 0);
+      Contacts ours;
+      const bool found =
+          prune ? FindSeparatingAxis(a, b, X_WA, X_WB, &our_sep, ours, &Arcs(hull_a), &Arcs(hull_b))
+                : FindSeparatingAxis(a, b, X_WA, X_WB, &our_sep, ours);
+      ASSERT_EQ(found, bullet_found) << "trial " << trial << " prune " << prune;
+      if (found) {
+        ASSERT_TRUE(SameBits(our_sep, bullet_sep)) << "trial " << trial << " prune " << prune;
+      }
+      ASSERT_EQ(ours.all.size(), bullet.all.size()) << "trial " << trial << " prune " << prune;
+      for (size_t i = 0; i < ours.all.size(); ++i) {
+        EXPECT_TRUE(SameBits(ours.all[i].normal, bullet.all[i].normal)) << "trial " << trial;
+        EXPECT_TRUE(SameBits(ours.all[i].point, bullet.all[i].point)) << "trial " << trial;
+        EXPECT_EQ(Bits(ours.all[i].depth), Bits(bullet.all[i].depth));
+      }
     }
   }
   // Both answers and the edge-edge contact were exercised.
@@ -129,7 +148,7 @@ TEST(HullContactTest, FindsBulletsAxisAndContactsToTheBit) {
 // algorithms and once with ours: the same motion to the bit.
 class DropWorld {
  public:
-  DropWorld(const std::vector<std::unique_ptr<btConvexHullShape>>& hulls, bool ours) {
+  DropWorld(const std::vector<std::unique_ptr<FeatureHull>>& hulls, bool ours) {
     world_.getDispatchInfo().m_enableSatConvex = true;
     config_.setPlaneConvexMultipointIterations();
     if (ours) contacts_.Register(&dispatcher_);
