@@ -57,7 +57,7 @@ void ExpectFinishedAsWhole(const std::string& out, const std::string& metrics) {
   EXPECT_TRUE(nlohmann::json::accept(ReadFile(out + "/report.json")));
 }
 
-TEST(FaultE2E, KilledAtTwentyRandomPointsNothingFinishedIsLost) {
+TEST(FaultE2E, KilledAtTwelveRandomPointsNothingFinishedIsLost) {
   const testing::TempDir dir;
   const std::string study = SmallStudy(dir);
   const auto start = std::chrono::steady_clock::now();
@@ -67,12 +67,14 @@ TEST(FaultE2E, KilledAtTwentyRandomPointsNothingFinishedIsLost) {
   ASSERT_FALSE(metrics.empty());
 
   // Kills at times drawn over half the whole run's length, each run resuming the last; once
-  // a folder's study has finished, the next kills go to a fresh one.
+  // a folder's study has finished, the next kills go to a fresh one. Twelve, not twenty: each
+  // costs half a run on average, and under the sanitizers the test took two minutes.
+  constexpr int kKills = 12;
   std::mt19937 rng(18);
   std::uniform_real_distribution<double> when(0.0, seconds / 2);
   int killed = 0, ended_first = 0, folders = 1, previous = 0;
   std::string out = dir.Path("out1"), counts;
-  for (int i = 0; i < 20; ++i) {
+  for (int i = 0; i < kKills; ++i) {
     const std::string log = dir.Path("log" + std::to_string(i));
     const pid_t pid = testing::StartTool("study " + study + " --quiet --out " + out, log);
     std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
@@ -96,10 +98,10 @@ TEST(FaultE2E, KilledAtTwentyRandomPointsNothingFinishedIsLost) {
     }
   }
   std::printf(
-      "20 kills: %d inside a run, %d after it had ended; %d folders; complete evaluations after "
-      "each kill:%s\n",
-      killed, ended_first, folders, counts.c_str());
-  EXPECT_GE(killed, 15) << "too few kills landed inside a run to test anything";
+      "%d kills: %d inside a run, %d after it had ended; %d folders; complete evaluations "
+      "after each kill:%s\n",
+      kKills, killed, ended_first, folders, counts.c_str());
+  EXPECT_GE(killed, 9) << "too few kills landed inside a run to test anything";
   const testing::RunResult last = RunTool("study " + study + " --quiet --out " + out);
   ASSERT_EQ(last.exit_code, 0) << last.output;
   ExpectFinishedAsWhole(out, metrics);

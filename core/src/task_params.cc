@@ -222,7 +222,10 @@ const ParamSpec<PlanningParams>& PlanningParams::Spec() {
            "be positive (m)"),
        LengthField(
            "workspace_margin", &P::workspace_margin,
-           [](const P& p) { return p.workspace_margin >= 0; }, "be zero or more (m)")}};
+           [](const P& p) { return p.workspace_margin >= 0; }, "be zero or more (m)"),
+       LengthField(
+           "push_depth", &P::push_depth, [](const P& p) { return p.push_depth >= 0; },
+           "be zero or more (m)")}};
   return spec;
 }
 

@@ -283,6 +283,8 @@ TEST_F(TaskSpecTest, ABadFieldIsBlamedOnItsOwnLine) {
        "task.yaml:4:25: simulation.contact_threshold_mm (1) must be at least touch_distance"},
       {"planning:\n  planner: rrt\n  workspace_margin_mm: -1\n",
        "task.yaml:4:24: planning.workspace_margin_mm (-1) must be zero or more (m)"},
+      {"planning:\n  push_depth_mm: -5\n",
+       "task.yaml:3:18: planning.push_depth_mm (-5) must be zero or more (m)"},
       {"environment:\n  capture:\n    cloud: scan.pcd\n    outlier_stddev: 0\n",
        "task.yaml:5:21: environment.capture.outlier_stddev (0) must be positive"},
       {"environment:\n  capture:\n    cloud: scan.pcd\n    crop:\n      min: [0, 0, 0]\n"

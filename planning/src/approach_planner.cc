@@ -80,7 +80,10 @@ Pose ToPose(const ob::State* state) {
 
 void FromPose(const Pose& X, ob::State* state) {
   auto* s = state->as<ob::SE3StateSpace::StateType>();
-  const Eigen::Quaterniond q(X.linear());
+  Eigen::Quaterniond q(X.linear());
+  // A bin's parts lie where Bullet's floats left them: orthonormal to 1e-7, where OMPL wants
+  // a unit quaternion to 1e-9 and rejects the start. Other rotations pass unchanged.
+  if (std::abs(q.norm() - 1) >= 1e-9) q.normalize();
   s->setXYZ(X.translation().x(), X.translation().y(), X.translation().z());
   s->rotation().x = q.x();
   s->rotation().y = q.y();
@@ -260,7 +263,8 @@ class ApproachPlanner::Impl {
     std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
 
     solids_.AddEnvironment(task.environment);
-    for (const Neighbour& n : task.neighbours) solids_.AddMesh(n.object.mesh, n.X_WN);
+    collision::SolidWorld& neighbours = params_.push_depth > 0 ? pushable_ : solids_;
+    for (const Neighbour& n : task.neighbours) neighbours.AddMesh(n.object.mesh, n.X_WN);
     solids_.AddMesh(task.object.mesh, task.X_WO);
 
     // Reach: the farthest gripper point from the TCP, fully open.
@@ -290,37 +294,49 @@ class ApproachPlanner::Impl {
     return AngleBetween(X_WG.linear().col(2), axis_) <= cone_angle_;
   }
 
-  bool Clear(const Pose& X_WG, double opening) const {
-    return !solids_.Collides(geometry_.Place(X_WG, opening));
+  // What the checks of one target's approach need: the opening, and where the TCP ends.
+  struct Approach {
+    double opening;
+    Eigen::Vector3d goal_W;
+  };
+
+  Approach ApproachOf(const GraspRecord& target) const {
+    return {TargetOpening(geometry_.design(), target.width, clearance_),
+            (X_WO_ * target.X_OG).translation()};
+  }
+
+  // Whether the gripper at X_WG may push the movable neighbours: within push_depth of the goal.
+  bool Pushes(const Pose& X_WG, const Approach& a) const {
+    return params_.push_depth > 0 && (X_WG.translation() - a.goal_W).norm() <= params_.push_depth;
+  }
+
+  bool Clear(const Pose& X_WG, const Approach& a) const {
+    const std::vector<collision::PlacedShape> gripper = geometry_.Place(X_WG, a.opening);
+    return !solids_.Collides(gripper) && (Pushes(X_WG, a) || !pushable_.Collides(gripper));
   }
 
   // Valid for a path's interior: continuity from a valid end rules out the enclosed case.
-  bool Valid(const Pose& X_WG, double opening) const {
-    return InCone(X_WG) && Clear(X_WG, opening);
-  }
+  bool Valid(const Pose& X_WG, const Approach& a) const { return InCone(X_WG) && Clear(X_WG, a); }
 
   // A path's ends can lie wholly inside a mesh (the part, a neighbour), which the surface
   // collision test misses.
-  bool Enclosed(const Pose& X_WG, double opening) const {
-    return solids_.Encloses(geometry_.InteriorPoints(X_WG, opening));
+  bool Enclosed(const Pose& X_WG, const Approach& a) const {
+    const std::vector<Eigen::Vector3d> points = geometry_.InteriorPoints(X_WG, a.opening);
+    return solids_.Encloses(points) || (!Pushes(X_WG, a) && pushable_.Encloses(points));
   }
 
-  bool EndValid(const Pose& X_WG, double opening) const {
-    return Valid(X_WG, opening) && !Enclosed(X_WG, opening);
+  bool EndValid(const Pose& X_WG, const Approach& a) const {
+    return Valid(X_WG, a) && !Enclosed(X_WG, a);
   }
 
-  bool PathIsValid(const std::vector<Pose>& path, double opening, double resolution) const {
+  bool PathIsValid(const std::vector<Pose>& path, const Approach& a, double resolution) const {
     if (path.empty()) return false;
-    if (!EndValid(path.front(), opening) || !EndValid(path.back(), opening)) return false;
-    const PoseCheck valid = [&](const Pose& X) { return Valid(X, opening); };
+    if (!EndValid(path.front(), a) || !EndValid(path.back(), a)) return false;
+    const PoseCheck valid = [&](const Pose& X) { return Valid(X, a); };
     for (size_t i = 1; i < path.size(); ++i) {
       if (!SegmentIsValid(path[i - 1], path[i], reach_, resolution, valid)) return false;
     }
     return true;
-  }
-
-  double Opening(const GraspRecord& target) const {
-    return TargetOpening(geometry_.design(), target.width, clearance_);
   }
 
   PlanResult Plan(const GraspRecord& target, std::uint64_t seed) const {
@@ -333,7 +349,7 @@ class ApproachPlanner::Impl {
  private:
   PlanResult PlanUntimed(const GraspRecord& target, std::uint64_t seed,
                          Clock::time_point t0) const {
-    const double opening = Opening(target);
+    const Approach approach = ApproachOf(target);
     const Pose X_WG = X_WO_ * target.X_OG;
     const Eigen::Vector3d z_W = X_WG.linear().col(2);
     if (!InCone(X_WG)) {
@@ -342,7 +358,7 @@ class ApproachPlanner::Impl {
                   " from the cone's axis, outside its " + Degrees(cone_angle_),
               {}};
     }
-    if (!EndValid(X_WG, opening)) {
+    if (!EndValid(X_WG, approach)) {
       return {PlanStatus::kInvalidGoal, "the open gripper at the grasp pose collides", {}};
     }
 
@@ -359,7 +375,7 @@ class ApproachPlanner::Impl {
       X.linear() = Eigen::Quaterniond::FromTwoVectors(z_W, u).toRotationMatrix() * X_WG.linear();
       X.translation() = X_WG.translation() - distance_ * u;
       if (u == z_W) X.linear() = X_WG.linear();  // bitwise the grasp's rotation
-      if (EndValid(X, opening)) {
+      if (EndValid(X, approach)) {
         start = X;
         break;
       }
@@ -375,14 +391,14 @@ class ApproachPlanner::Impl {
         tilt == 0 ? std::string("the pre-approach pose")
                   : "an alternative start " + Degrees(tilt) + " off the grasp's axis";
 
-    const PoseCheck valid = [&](const Pose& X) { return Valid(X, opening); };
+    const PoseCheck valid = [&](const Pose& X) { return Valid(X, approach); };
     if (SegmentIsValid(*start, X_WG, reach_, params_.resolution, valid)) {
       return {PlanStatus::kStraight, "straight line from " + from, {*start, X_WG}};
     }
-    return PlanSampled(*start, X_WG, opening, seed ^ Mixed(target.id), t0, from);
+    return PlanSampled(*start, X_WG, approach, seed ^ Mixed(target.id), t0, from);
   }
 
-  PlanResult PlanSampled(const Pose& X_start, const Pose& X_goal, double opening,
+  PlanResult PlanSampled(const Pose& X_start, const Pose& X_goal, const Approach& approach,
                          std::uint64_t stream, Clock::time_point t0,
                          const std::string& from) const {
     auto space = std::make_shared<ob::SE3StateSpace>();
@@ -402,7 +418,7 @@ class ApproachPlanner::Impl {
     });
 
     auto si = std::make_shared<ob::SpaceInformation>(space);
-    const PoseCheck valid = [this, opening](const Pose& X) { return Valid(X, opening); };
+    const PoseCheck valid = [this, approach](const Pose& X) { return Valid(X, approach); };
     si->setStateValidityChecker(std::make_shared<PoseValidityChecker>(si, valid));
     si->setMotionValidator(
         std::make_shared<GripperMotionValidator>(si, valid, reach_, params_.resolution));
@@ -450,7 +466,7 @@ class ApproachPlanner::Impl {
       }
       poses.front() = X_start;
       poses.back() = X_goal;
-      if (PathIsValid(poses, opening, params_.resolution)) {
+      if (PathIsValid(poses, approach, params_.resolution)) {
         return {
             PlanStatus::kPlanned,
             params_.planner + " path of " + std::to_string(poses.size()) + " poses from " + from,
@@ -470,6 +486,7 @@ class ApproachPlanner::Impl {
   double distance_;
   double clearance_;
   collision::SolidWorld solids_;
+  collision::SolidWorld pushable_;  // the neighbours, when the gripper may push them
   collision::GripperGeometry geometry_;
   double reach_{0};
   std::vector<Eigen::Vector3d> start_directions_;
@@ -491,11 +508,11 @@ bool ApproachPlanner::PathIsValid(const GraspRecord& target,
                                   const std::vector<Eigen::Isometry3d>& path,
                                   double resolution) const {
   GE_DEMAND(resolution > 0);
-  return impl_->PathIsValid(path, impl_->Opening(target), resolution);
+  return impl_->PathIsValid(path, impl_->ApproachOf(target), resolution);
 }
 
 bool ApproachPlanner::PoseIsValid(const GraspRecord& target, const Eigen::Isometry3d& X_WG) const {
-  return impl_->EndValid(X_WG, impl_->Opening(target));
+  return impl_->EndValid(X_WG, impl_->ApproachOf(target));
 }
 
 }  // namespace ge::planning

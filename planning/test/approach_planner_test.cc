@@ -234,6 +234,27 @@ TEST(ApproachPlannerTest, GoalInsideNeighbourIsInvalidGoal) {
   EXPECT_THAT(r.message, HasSubstr("collides"));
 }
 
+// The same goal, jaw 1 in the neighbour's top 20-30 mm: a push over the last 40 mm of the
+// approach reaches it straight; over the last 10 mm the jaw meets the neighbour too early.
+TEST(ApproachPlannerTest, AGoalInsideANeighbourIsReachedByPushingItOverThePushDepth) {
+  TaskSpec task = OpenTable();
+  Neighbour n;
+  n.object = task.object;
+  n.X_WN.translation() = Eigen::Vector3d(0, 0.06, 0);
+  task.neighbours.push_back(n);
+  PlannerParams params;
+  params.push_depth = 0.04;
+  const GraspRecord g = TopGrasp(0.08, M_PI / 2);
+  const PlanResult pushed = ApproachPlanner(task, ReferenceGrippers()[0], params).Plan(g, 1);
+  EXPECT_EQ(pushed.status, PlanStatus::kStraight) << pushed.message;
+  params.push_depth = 0.01;
+  const ApproachPlanner short_push(task, ReferenceGrippers()[0], params);
+  EXPECT_TRUE(short_push.PoseIsValid(g, GoalOf(task, g)));
+  EXPECT_FALSE(short_push.PathIsValid(g, {NominalStart(task, g), GoalOf(task, g)}, 0.002));
+  const PlanResult blocked = short_push.Plan(g, 1);
+  EXPECT_EQ(blocked.status, PlanStatus::kNoPathInTime) << blocked.message;
+}
+
 TEST(ApproachPlannerTest, GoalOutsideTheConeIsInvalidGoal) {
   const TaskSpec task = OpenTable();
   const ApproachPlanner planner(task, ReferenceGrippers()[0], PlannerParams{});

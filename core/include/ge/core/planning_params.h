@@ -15,6 +15,10 @@ struct PlanningParams {
   std::string planner{"rrtconnect"};  // rrtconnect | rrt
   double resolution{0.002};           // m, largest motion of any gripper point between checks
   double workspace_margin{0.3};       // m, SE(3) position bounds around start and goal
+  // m: over this last stretch of its approach the open gripper may push the movable
+  // neighbours (a bin's other parts) rather than keep clear of them; the episode simulates
+  // the push. 0: the neighbours are obstacles all the way.
+  double push_depth{0.0};
 
   /// The fields as a task file names them, with their checks.
   static const ParamSpec<PlanningParams>& Spec();

@@ -31,7 +31,9 @@ struct PlanResult {
 /// Plans the open gripper's approach to a grasp: from a pre-approach pose
 /// `task.simulation.approach_distance` back along the gripper's +z to the grasp pose, keeping
 /// the approach axis (+z of G) within the task's cone and the gripper, opened for the grasp,
-/// clear of the environment, the neighbours and the object.
+/// clear of the environment, the neighbours and the object. With planning.push_depth > 0 the
+/// poses within push_depth of the grasp pose's TCP may touch the neighbours: they are
+/// movable, and the episode simulates the push.
 ///
 /// The nominal start is the pre-approach pose on the grasp's own axis; when it is invalid the
 /// start is the first valid one of a fixed set of directions in the cone (nearest to the
@@ -58,7 +60,8 @@ class ApproachPlanner {
   bool PathIsValid(const GraspRecord& target, const std::vector<Eigen::Isometry3d>& path,
                    double resolution) const;
 
-  /// True when the gripper opened for `target` at X_WG is clear and inside the cone.
+  /// True when the gripper opened for `target` at X_WG is clear (a push allowed) and inside
+  /// the cone.
   bool PoseIsValid(const GraspRecord& target, const Eigen::Isometry3d& X_WG) const;
 
  private:
