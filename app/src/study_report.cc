@@ -35,7 +35,8 @@ struct StudyLayout {
 // One complete evaluation of the study, as recomputed from the store.
 struct StoredRun {
   RunRow row;
-  Json map;  // the task's scanned map, or null
+  Json map;         // the task's scanned map, or null
+  bool bin{false};  // a bin's run: its seed is a fill
 };
 
 // A gripper's runs of one task, over their seeds.
@@ -78,7 +79,7 @@ StoredRun ReadRun(const store::Store& db, const store::RunRecord& record) {
   const Json summary = Json::parse(record.summary_json);
   return {MakeRunRow(record.info.task_file, record.info.gripper_file, record.info.seed, m,
                      static_cast<std::int64_t>(episodes.size()), summary.at("counts")),
-          Json::parse(record.info.settings_json).value("map", Json())};
+          Json::parse(record.info.settings_json).value("map", Json()), summary.contains("bin")};
 }
 
 // The study's complete runs, task by task, gripper by gripper, seed by seed.
@@ -198,6 +199,53 @@ std::vector<GripperResult> SummarizeTask(const std::string& task, const StudyLay
   return grippers;
 }
 
+std::vector<BinPicks> SummarizeBins(const StudyLayout& layout, const std::vector<StoredRun>& runs) {
+  std::vector<BinPicks> bins;
+  for (const Json& t : layout.identity.at("tasks")) {
+    const std::string bin = t.at("name");
+    for (const std::string& gripper : layout.grippers) {
+      std::map<std::uint64_t, int> picks;  // per fill
+      for (const StoredRun& run : runs) {
+        const std::string& task = run.row.task;
+        if (!run.bin || run.row.gripper != gripper) continue;
+        if (task != bin && task.rfind(bin + " part ", 0) != 0) continue;
+        picks[run.row.metrics.seed] += run.row.metrics.S.value_or(0) > 0;
+      }
+      if (picks.empty()) continue;
+      std::vector<double> per_fill;
+      for (const auto& [fill, picked] : picks) per_fill.push_back(picked);
+      const auto picked =
+          std::count_if(per_fill.begin(), per_fill.end(), [](double p) { return p > 0; });
+      bins.push_back({bin, gripper, per_fill.size(),
+                      static_cast<double>(picked) / static_cast<double>(per_fill.size()),
+                      metrics::MeanAndSpread(per_fill)});
+    }
+  }
+  return bins;
+}
+
+std::string BinsCsv(const std::vector<BinPicks>& bins) {
+  std::string csv = "bin,gripper,fills,picked_share,picks_per_fill_mean,picks_per_fill_sd\n";
+  for (const BinPicks& b : bins) {
+    csv += b.bin + "," + b.gripper + "," + std::to_string(b.fills) + "," +
+           CsvNumber(b.picked_share) + "," + CsvNumber(b.per_fill.mean) + "," +
+           CsvNumber(b.per_fill.stddev) + "\n";
+  }
+  return csv;
+}
+
+Json BinsJson(const std::vector<BinPicks>& bins) {
+  Json out = Json::array();
+  for (const BinPicks& b : bins) {
+    out.push_back({{"bin", b.bin},
+                   {"gripper", b.gripper},
+                   {"fills", b.fills},
+                   {"picked_share", b.picked_share},
+                   {"picks_per_fill", {{"mean", b.per_fill.mean}, {"sd", b.per_fill.stddev}}}});
+  }
+  return out;
+}
+
 // Writes both plots of every task; returns their paths relative to `dir`.
 Json WritePlots(const std::vector<TaskSummary>& tasks, const std::filesystem::path& dir) {
   std::error_code ec;
@@ -251,6 +299,8 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
   const Json plots = WritePlots(report.tasks, dir);
   WriteFileAtomically(dir / "metrics.csv", metrics_csv);
   WriteFileAtomically(dir / "runs.csv", RunsCsv(rows));
+  report.bins = SummarizeBins(layout, runs);
+  if (!report.bins.empty()) WriteFileAtomically(dir / "bins.csv", BinsCsv(report.bins));
   const Json out = {{"study", layout.identity.at("name")},
                     {"evaluations",
                      {{"expected", report.expected},
@@ -258,6 +308,7 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
                       {"complete", report.present == report.expected}}},
                     {"identity", layout.identity},
                     {"tasks", task_reports},
+                    {"bins", BinsJson(report.bins)},
                     {"runs", run_reports},
                     {"plots", plots}};
   // Last: its presence says the other files are written.
@@ -280,6 +331,11 @@ void PrintStudyTable(const StudyReport& report) {
                   cell(g.S, "%.3f ± %.3f").c_str(), cell(g.C, "%.3f ± %.3f").c_str(),
                   cell(g.W, "%.4f ± %.4f").c_str(), cell(g.W20, "%.4f ± %.4f").c_str());
     }
+  }
+  for (const BinPicks& b : report.bins) {
+    std::printf("%s, %s: a part picked in %.0f %% of %zu fills, %.2f ± %.2f picks per fill\n",
+                b.bin.c_str(), b.gripper.c_str(), 100 * b.picked_share, b.fills, b.per_fill.mean,
+                b.per_fill.stddev);
   }
 }
 

@@ -7,21 +7,32 @@
 #include <string>
 #include <vector>
 
+#include "ge/metrics/gripper_metrics.h"
 #include "ge/store/store.h"
 #include "plots.h"
 
 namespace ge::app {
 
+/// A bin's picks by one gripper over the fills it has runs of: a part is picked in a fill
+/// when some grasp of it succeeded. A bin whose parts are each a target has a run per place.
+struct BinPicks {
+  std::string bin, gripper;
+  std::size_t fills{0};
+  double picked_share{0};    // of the fills, those where some part was picked
+  metrics::Spread per_fill;  // parts picked per fill
+};
+
 struct StudyReport {
   std::int64_t expected{0};  // evaluations the study defines
   std::int64_t present{0};   // complete in the store
   std::vector<TaskSummary> tasks;
+  std::vector<BinPicks> bins;  // per bin task and gripper; none without bins
 };
 
 /// Writes `dir`/report.json, metrics.csv (per task and gripper: mean and standard deviation
-/// over seeds of S, C, W, W20 and every count), runs.csv (one row per evaluation) and
-/// plots/<task>.png, plots/<task>_repeats.png. Metrics are recomputed from the stored
-/// episodes. Throws InputError when the store holds no study.
+/// over seeds of S, C, W, W20 and every count), runs.csv (one row per evaluation), with bins
+/// bins.csv (BinPicks) and plots/<task>.png, plots/<task>_repeats.png. Metrics are recomputed from
+/// the stored episodes. Throws InputError when the store holds no study.
 StudyReport WriteStudyReports(const store::Store& db, const std::string& store_path,
                               const std::filesystem::path& dir);
 

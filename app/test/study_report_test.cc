@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "ge/core/error.h"
 #include "temp_files.h"
@@ -35,11 +37,12 @@ std::vector<GraspRecord> Grasps(int n) {
   return grasps;
 }
 
-// A complete study run of 4 filtered targets and `samples` filtered samples; the coverage
-// filter keeps every held target.
+// A complete study run of task `task` with 4 filtered targets and `samples` filtered samples;
+// the coverage filter keeps every held target. A bin's run has the bin in its summary.
 void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, int draws,
-            int samples, const std::vector<EpisodeRecord>& episodes) {
-  const std::int64_t run = db->BeginRun({"study", "t", gripper, seed, "{}"});
+            int samples, const std::vector<EpisodeRecord>& episodes, const std::string& task = "t",
+            bool bin = false) {
+  const std::int64_t run = db->BeginRun({"study", task, gripper, seed, "{}"});
   db->WriteGraspStage(run, "filtered_samples", Grasps(samples), 0);
   db->WriteGraspStage(run, "filtered_targets", Grasps(4), 0);
   db->AppendEpisodes(run, episodes);
@@ -51,12 +54,13 @@ void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, in
   }
   db->WriteGraspStage(run, store::kCoveredDatabase, held, 0);
   db->FinishEpisodes(run, 0);
-  db->FinishRun(run, nlohmann::ordered_json{{"counts",
-                                             {{"draws", draws},
-                                              {"filtered_samples", samples},
-                                              {"filtered_targets", 4},
-                                              {"sampler_exhausted", false}}}}
-                         .dump());
+  nlohmann::ordered_json summary{{"counts",
+                                  {{"draws", draws},
+                                   {"filtered_samples", samples},
+                                   {"filtered_targets", 4},
+                                   {"sampler_exhausted", false}}}};
+  if (bin) summary["bin"] = nlohmann::ordered_json::object();
+  db->FinishRun(run, summary.dump());
 }
 
 // Task t, grippers a and b, seeds 1 and 2; b's seed 2 is still running.
@@ -136,6 +140,42 @@ TEST(StudyReportTest, ReportJsonSaysWhatIsMissingAndSeparatesThePair) {
   EXPECT_TRUE(pair["W"].is_null());
   EXPECT_DOUBLE_EQ(pair["SCW"].get<double>(), 12 / std::sqrt(13.0));
   EXPECT_EQ(report["tasks"][0]["grippers"][1]["W"]["n"], 0);
+}
+
+// A bin whose two parts are each a target, three fills: both parts picked in fill 1, the
+// second in fill 2, none in fill 3.
+TEST(StudyReportTest, ABinsFillsSayHowOftenAPartWasPickedAndHowMany) {
+  const testing::TempDir dir;
+  auto db = store::Store::Open(dir.Path("study.sqlite"));
+  db->SetMeta("study", R"({"name": "s", "grippers": [{"name": "a"}],
+                           "tasks": [{"name": "bin", "bin_targets": 2}], "seeds": [1, 2, 3]})");
+  const std::vector<EpisodeRecord> picked = {Success(0, 0.5)};
+  const std::vector<EpisodeRecord> missed = {Failure(0, FailureReason::kMissed)};
+  for (const auto& [seed, first, second] :
+       {std::tuple(1, picked, picked), std::tuple(2, missed, picked),
+        std::tuple(3, missed, missed)}) {
+    AddRun(db.get(), "a", seed, 10, 4, first, "bin part 1", true);
+    AddRun(db.get(), "a", seed, 10, 4, second, "bin part 2", true);
+  }
+  const StudyReport report = WriteStudyReports(*db, dir.Path("study.sqlite"), dir.Path("out"));
+  ASSERT_EQ(report.bins.size(), 1u);
+  EXPECT_EQ(report.bins[0].fills, 3u);
+  EXPECT_DOUBLE_EQ(report.bins[0].picked_share, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(report.bins[0].per_fill.mean, 1);
+  EXPECT_DOUBLE_EQ(report.bins[0].per_fill.stddev, 1);
+  EXPECT_EQ(ReadFile(dir.Path("out/bins.csv")),
+            "bin,gripper,fills,picked_share,picks_per_fill_mean,picks_per_fill_sd\n"
+            "bin,a,3,0.66666666666666663,1,1\n");
+  const nlohmann::json json = nlohmann::json::parse(ReadFile(dir.Path("out/report.json")));
+  EXPECT_EQ(json["bins"][0]["picks_per_fill"]["mean"], 1);
+}
+
+TEST(StudyReportTest, AStudyWithoutBinsWritesNoBinsFile) {
+  const testing::TempDir dir;
+  const auto db = SmallStudyStore(dir.Path("study.sqlite"));
+  const StudyReport report = WriteStudyReports(*db, dir.Path("study.sqlite"), dir.Path("out"));
+  EXPECT_TRUE(report.bins.empty());
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("out/bins.csv")));
 }
 
 TEST(StudyReportTest, AStoreWithoutAStudyIsRefused) {
