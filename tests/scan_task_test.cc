@@ -73,10 +73,12 @@ TEST(ScanTask, EvaluateCompletesAndTheReportNamesTheMap) {
   EXPECT_GT(report["counts"]["episodes"].get<int>(), 0);
 }
 
+// N = 30 (some 25 episodes per gripper): the seven runs on the map cost 90 s under the
+// sanitizers at N = 60, and what is checked is that they run and report the map.
 TEST(ScanTask, BuiltInScanExampleScoresTheSevenGrippersOnAGeneratedPart) {
   testing::TempDir dir;
   const testing::RunResult r =
-      testing::RunTool("evaluate --example-scan --samples 60 --out " + dir.Path("ex"));
+      testing::RunTool("evaluate --example-scan --samples 30 --out " + dir.Path("ex"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("scan_table_cylinder"), std::string::npos) << r.output;
   const nlohmann::json report =
