@@ -30,9 +30,9 @@ struct StudyReport {
 };
 
 /// Writes `dir`/report.json, metrics.csv (per task and gripper: mean and standard deviation
-/// over seeds of S, C, W, W20 and every count), runs.csv (one row per evaluation), with bins
-/// bins.csv (BinPicks) and plots/<task>.png, plots/<task>_repeats.png. Metrics are recomputed from
-/// the stored episodes. Throws InputError when the store holds no study.
+/// over seeds of S, C, W, W20 and every count), runs.csv (one row per evaluation), in a study
+/// with bins bins.csv (BinPicks), and plots/<task>.png, plots/<task>_repeats.png. Metrics are
+/// recomputed from the stored episodes. Throws InputError when the store holds no study.
 StudyReport WriteStudyReports(const store::Store& db, const std::string& store_path,
                               const std::filesystem::path& dir);
 
