@@ -152,13 +152,18 @@ bool NearlyZero(const btVector3& v) {
 // Whether `axis`, the cross product of unique edge i of A and unique edge j of B, may be a face
 // normal of the hulls' Minkowski difference: an arc of i holds ±axis and an arc of j holds
 // ∓axis. `mids_*` are the arcs' mid normals in the world. The axis lies on both edges' great
-// circles, so an arc holds it when it is within the arc's half angle of the arc's middle.
+// circles, so an arc holds it when it is within the arc's half angle of the arc's middle. The
+// question is symmetric in A and B; the side with fewer arcs goes first, as it alone rules
+// out most pairs.
 bool MayMakeFace(const btVector3& axis, const EdgeArcs& arcs_a, int i, const btVector3* mids_a,
                  const EdgeArcs& arcs_b, int j, const btVector3* mids_b) {
+  if (arcs_b.first(j + 1) - arcs_b.first(j) < arcs_a.first(i + 1) - arcs_a.first(i)) {
+    return MayMakeFace(axis, arcs_b, j, mids_b, arcs_a, i, mids_a);
+  }
   const btScalar length2 = axis.length2();
   bool plus = false;   // an arc of A holds the axis
   bool minus = false;  // an arc of A holds its opposite
-  for (int k = arcs_a.first(i); k < arcs_a.first(i + 1); ++k) {
+  for (int k = arcs_a.first(i); k < arcs_a.first(i + 1) && !(plus && minus); ++k) {
     const btScalar t = axis.dot(mids_a[k]);
     if (t * t >= arcs_a.arc(k).cos2 * length2) (t > 0 ? plus : minus) = true;
   }
