@@ -310,9 +310,12 @@ class ApproachPlanner::Impl {
     return params_.push_depth > 0 && (X_WG.translation() - a.goal_W).norm() <= params_.push_depth;
   }
 
+  // Without a push depth the neighbours are among the solids and pushable_ is empty: it is not
+  // asked, as this runs for every pose the planner checks.
   bool Clear(const Pose& X_WG, const Approach& a) const {
     const std::vector<collision::PlacedShape> gripper = geometry_.Place(X_WG, a.opening);
-    return !solids_.Collides(gripper) && (Pushes(X_WG, a) || !pushable_.Collides(gripper));
+    if (solids_.Collides(gripper)) return false;
+    return params_.push_depth == 0 || Pushes(X_WG, a) || !pushable_.Collides(gripper);
   }
 
   // Valid for a path's interior: continuity from a valid end rules out the enclosed case.
