@@ -1,6 +1,7 @@
 #include "episode_world.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "ge/core/gripper.h"
 
@@ -10,8 +11,9 @@ namespace {
 constexpr double kGravity = 9.81;  // m/s^2
 constexpr double kEnvironmentFriction = 0.5;
 constexpr btScalar kGuideErp = 0.8f;
-constexpr double kStill = 0.001;       // m, at a body's farthest point...
-constexpr double kStillWindow = 0.25;  // ...over this long (s)
+constexpr double kStill = 0.001;                             // m, at a body's farthest point...
+constexpr double kStillWindow = 0.25;                        // ...over this long (s)
+constexpr int kNever = std::numeric_limits<int>::min() / 2;  // a step long before the first
 
 // How far a body's farthest point, `reach` from its centre, got from X_a to X_b (m), at most.
 double Motion(const btTransform& X_a, const btTransform& X_b, double reach) {
@@ -79,6 +81,7 @@ EpisodeWorld::EpisodeWorld(const SimModel::Data& m, const WorkspaceShapes& shape
 
 void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes, bool sleep) {
   const SimParams& p = m.params;
+  window_steps_ = p.Steps(kStillWindow);
   // Contacts from the separating-axis test, between every two hulls: clipping along GJK's
   // normal (Bullet's default) gave a part pressed into a cutout's V groove 5-7 mm of depth, a
   // box between flat jaws one or two flickering points per face (it spun about the grasp
@@ -101,7 +104,7 @@ void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shap
   }
   object = Add(shapes.object(), ToBt(m.X_WO_rest * m.object.X_OP), m.object.mass,
                ToBt(m.object.inertia_P), m.object.friction);
-  starts_.push_back({object->getWorldTransform(), m.object.reach, false});
+  watches_.push_back({object->getWorldTransform(), m.object.reach, kNever, 0});
   for (size_t i = 0; i < m.neighbours.size(); ++i) {
     const BodySpec& n = m.neighbours[i];
     X_WN0.push_back(m.X_WN[i] * n.X_OP);
@@ -110,7 +113,7 @@ void EpisodeWorld::AddScene(const SimModel::Data& m, const WorkspaceShapes& shap
     if (sleep) sleepers_.push_back({n.mass, ToBt(n.inertia_P), true});
     neighbours.push_back(Add(shapes.neighbour(i), ToBt(X_WN0.back()), sleep ? 0 : n.mass,
                              sleep ? btVector3(0, 0, 0) : ToBt(n.inertia_P), n.friction));
-    starts_.push_back({neighbours.back()->getWorldTransform(), n.reach, false});
+    watches_.push_back({neighbours.back()->getWorldTransform(), n.reach, kNever, 0});
   }
   if (p.rolling_friction > 0) {
     for (btRigidBody* body : neighbours) body->setRollingFriction(btScalar(p.rolling_friction));
@@ -213,7 +216,8 @@ void EpisodeWorld::Step(const Eigen::Isometry3d& X_WG, double jaw_speed, double 
   sliders[1]->setTargetLinMotorVelocity(jaw_speed);
   base->getMotionState()->setWorldTransform(ToBt(X_WG));
   world.stepSimulation(dt, 0);
-  if (Sleeping() > 0) WakeTouched();
+  ++step_;
+  if (!sleepers_.empty()) WakeAndSleep();
 }
 
 int EpisodeWorld::Sleeping() const {
@@ -225,40 +229,57 @@ int EpisodeWorld::Sleeping() const {
 // a contact only a step after the bodies meet, which at the approach's speed is 4 mm deep
 // against a body fixed for that step; and a jaw turns only with the base (no inertia), so a
 // contact between a jaw and a fixed body with rolling friction has a row that nothing can
-// move, which Bullet divides by zero. The part and the neighbours stir once they have moved
-// by kStill: less is a part of a pile at rest, which rocks in place for as long as it is
-// simulated and leaves its neighbours asleep.
-void EpisodeWorld::WakeTouched() {
+// move, which Bullet divides by zero. The part and the neighbours stir while they move by
+// kStill per kStillWindow: less is a part of a pile at rest, which rocks in place for as long
+// as it is simulated. A woken part that is still again goes back to sleep: a pile jostled as
+// the jaws close then rests through the squeeze, as Bullet's own deactivation would have it.
+void EpisodeWorld::WakeAndSleep() {
   std::vector<const btRigidBody*> stirring{base, jaws[0], jaws[1]};
-  for (std::size_t i = 0; i < starts_.size(); ++i) {
+  for (std::size_t i = 0; i < watches_.size(); ++i) {
     const btRigidBody* body = i == 0 ? object : neighbours[i - 1];
     if (i > 0 && sleepers_[i - 1].asleep) continue;
-    Start& s = starts_[i];
-    s.moved = s.moved || Motion(s.X_W, body->getWorldTransform(), s.reach) >= kStill;
-    if (s.moved) stirring.push_back(body);
+    Watch& w = watches_[i];
+    if (Motion(w.anchor, body->getWorldTransform(), w.reach) >= kStill) {
+      w.anchor = body->getWorldTransform();
+      w.moved_at = step_;
+    }
+    if (step_ - w.moved_at < window_steps_) stirring.push_back(body);
   }
-  std::vector<int> woken;
-  for (int n = 0; n < static_cast<int>(neighbours.size()); ++n) {
-    if (!sleepers_[n].asleep) continue;
+  const auto touched = [&](int n) {
     btVector3 lo, hi;
     neighbours[n]->getAabb(lo, hi);
-    for (const btRigidBody* body : stirring) {
+    return std::any_of(stirring.begin(), stirring.end(), [&](const btRigidBody* body) {
       btVector3 body_lo, body_hi;
       body->getAabb(body_lo, body_hi);
-      if (TestAabbAgainstAabb2(lo, hi, body_lo, body_hi)) {
-        woken.push_back(n);
-        break;
-      }
+      return TestAabbAgainstAabb2(lo, hi, body_lo, body_hi);
+    });
+  };
+  std::vector<std::pair<int, bool>> changes;  // neighbour, asleep after
+  for (int n = 0; n < static_cast<int>(neighbours.size()); ++n) {
+    const Watch& w = watches_[n + 1];
+    if (sleepers_[n].asleep) {
+      if (touched(n)) changes.emplace_back(n, false);
+    } else if (step_ - std::max(w.moved_at, w.woke_at) >= window_steps_ && !touched(n)) {
+      changes.emplace_back(n, true);
     }
   }
-  for (const int n : woken) {
-    btRigidBody* body = neighbours[n];
-    world.removeRigidBody(body);
+  for (const auto& [n, asleep] : changes) SetAsleep(n, asleep);
+}
+
+void EpisodeWorld::SetAsleep(int n, bool asleep) {
+  btRigidBody* body = neighbours[n];
+  world.removeRigidBody(body);
+  if (asleep) {
+    body->setMassProps(0, btVector3(0, 0, 0));
+    body->setLinearVelocity(btVector3(0, 0, 0));
+    body->setAngularVelocity(btVector3(0, 0, 0));
+  } else {
     body->setMassProps(btScalar(sleepers_[n].mass), sleepers_[n].inertia);
-    body->updateInertiaTensor();
-    world.addRigidBody(body);
-    sleepers_[n].asleep = false;
+    watches_[n + 1].woke_at = step_;
   }
+  body->updateInertiaTensor();
+  world.addRigidBody(body);
+  sleepers_[n].asleep = asleep;
 }
 
 // The closing travel of the coupled jaws: each slider's position is its jaw's half opening.

@@ -75,12 +75,13 @@ struct EpisodeWorld {
     btVector3 inertia;
     bool asleep;
   };
-  // A free body's start, its reach (for how far its farthest point got), and whether it has
-  // moved by kStill since: then it wakes the sleepers near it.
-  struct Start {
-    btTransform X_W;
+  // What the part and each neighbour did lately: a body stirs while it has moved by kStill
+  // (from `anchor`, reset at each such move) within the last kStillWindow.
+  struct Watch {
+    btTransform anchor;
     double reach;
-    bool moved;
+    int moved_at;  // the step of its last move, or kNever
+    int woke_at;   // the step it last woke (0 for the part)
   };
 
   btRigidBody* Add(btCollisionShape* shape, const btTransform& X, double mass,
@@ -88,13 +89,18 @@ struct EpisodeWorld {
   // The environment, the part and the neighbours at their rest poses; the neighbours
   // asleep if `sleep`.
   void AddScene(const SimModel::Data& m, const WorkspaceShapes& shapes, bool sleep);
-  // Wakes each sleeping neighbour that the gripper, or a body that has moved, may touch.
-  void WakeTouched();
+  // Wakes each sleeping neighbour that the gripper or a stirring body may touch, and puts
+  // back to sleep each woken one that has been still for kStillWindow and that none may touch.
+  void WakeAndSleep();
+  // Gives neighbour n its mass again (awake) or none (asleep).
+  void SetAsleep(int n, bool asleep);
   void AddGripper(const SimModel::Data& m, const WorkspaceShapes& shapes,
                   const Eigen::Isometry3d& X_WGpre, double opening);
 
   std::vector<Sleeper> sleepers_;  // one per neighbour when the pile sleeps, else none
-  std::vector<Start> starts_;      // the part's, then each neighbour's
+  std::vector<Watch> watches_;     // the part's, then each neighbour's
+  int window_steps_{0};            // kStillWindow in steps
+  int step_{0};                    // steps taken
 };
 
 // Steps `w` until none of its first specs.size() free bodies (the part, then the neighbours,

@@ -144,7 +144,8 @@ TEST(MeasureTest, IMaxSplitsInterferenceFromSuccessAtTheLimit) {
 
 // In a pile, a neighbour sleeps (fixed, no mass) until a body that may touch it stirs: the
 // part once it has moved by 1 mm, whose box overlaps the cube beside it, then the gripper,
-// whose box comes over the far cube. Before that, steps wake nothing.
+// whose box comes over the far cube. Before that, steps wake nothing; and a woken cube
+// sleeps again once it and the part have been still for 0.25 s.
 TEST(SleepTest, APilesPartsSleepUntilAMovedPartOrTheGripperComesNear) {
   TaskSpec task = TableTask(0.5);
   task.neighbours.push_back(Cube({0, 0.031, 0.01}, 0.1));  // 1 mm beside the part
@@ -166,11 +167,21 @@ TEST(SleepTest, APilesPartsSleepUntilAMovedPartOrTheGripperComesNear) {
   EXPECT_EQ(w.Sleeping(), 1);
   EXPECT_FLOAT_EQ(w.neighbours[0]->getInvMass(), 10);  // 0.1 kg, its own again
   EXPECT_EQ(w.neighbours[1]->getInvMass(), 0);
+  // Once the part and the woken cube have been still for 0.25 s, the cube sleeps again.
+  const int window = pile.params.Steps(0.25);
+  for (int k = 1; k < window; ++k) w.Step(X_WG_far, 0, pile.params.time_step);
+  EXPECT_EQ(w.Sleeping(), 1);
+  w.Step(X_WG_far, 0, pile.params.time_step);
+  EXPECT_EQ(w.Sleeping(), 2);
+  EXPECT_EQ(w.neighbours[0]->getInvMass(), 0);
+  EXPECT_EQ(w.neighbours[0]->getLinearVelocity().length(), 0);
 
-  // The base moved onto the far cube (a kinematic body goes where it is told at once).
+  // The base moved onto the far cube (a kinematic body goes where it is told at once) wakes
+  // it, and not the cube beside the part, which nothing stirring comes near now.
   w.Step(Eigen::Translation3d(0.1, 0.1, 0.01) * X_GBase(pile.gripper).inverse(), 0,
          pile.params.time_step);
-  EXPECT_EQ(w.Sleeping(), 0);
+  EXPECT_EQ(w.Sleeping(), 1);
+  EXPECT_FLOAT_EQ(w.neighbours[1]->getInvMass(), 10);
   // Asleep or not, a pile's parts are measured from their start: the far cube has not moved.
   EXPECT_LT((FromBt(w.neighbours[1]->getWorldTransform()).translation() - w.X_WN0[1].translation())
                 .norm(),
