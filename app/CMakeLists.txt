@@ -4,6 +4,7 @@ add_library(ge_app STATIC
   src/evaluate_command.cc
   src/capture_command.cc
   src/scene_command.cc
+  src/jaw_command.cc
   src/study_command.cc
   src/study_report.cc
   src/run_report.cc

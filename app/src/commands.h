@@ -13,6 +13,8 @@ void AddEvaluateCommand(CLI::App* app);
 void AddCaptureCommand(CLI::App* app);
 /// Adds `gripper-eval scene`.
 void AddSceneCommand(CLI::App* app);
+/// Adds `gripper-eval jaw`.
+void AddJawCommand(CLI::App* app);
 /// Adds `gripper-eval study`, `merge` and `report`.
 void AddStudyCommands(CLI::App* app);
 

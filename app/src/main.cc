@@ -21,6 +21,7 @@ int Run(int argc, char** argv) {
   ge::app::AddStudyCommands(&app);
   ge::app::AddCaptureCommand(&app);
   ge::app::AddSceneCommand(&app);
+  ge::app::AddJawCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -307,4 +307,24 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, M
   return mesh;
 }
 
+std::string BinaryStl(const TriangleMesh& mesh, double scale) {
+  std::string out(80, '\0');
+  const std::string header = "gripper-eval";
+  out.replace(0, header.size(), header);
+  const auto put = [&out](const auto& value) {
+    out.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
+  put(static_cast<std::uint32_t>(mesh.triangles.size()));
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d a = scale * mesh.vertices[t[0]];
+    const Eigen::Vector3d b = scale * mesh.vertices[t[1]];
+    const Eigen::Vector3d c = scale * mesh.vertices[t[2]];
+    for (const Eigen::Vector3d& v : {Eigen::Vector3d((b - a).cross(c - a).normalized()), a, b, c}) {
+      for (int k = 0; k < 3; ++k) put(static_cast<float>(v[k]));
+    }
+    put(std::uint16_t{0});
+  }
+  return out;
+}
+
 }  // namespace ge

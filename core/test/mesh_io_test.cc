@@ -32,21 +32,6 @@ std::string AsciiStl(const TriangleMesh& mesh) {
   return out.str();
 }
 
-std::string BinaryStl(const TriangleMesh& mesh) {
-  std::string out(80, ' ');
-  const std::uint32_t n = static_cast<std::uint32_t>(mesh.triangles.size());
-  out.append(reinterpret_cast<const char*>(&n), 4);
-  for (const Eigen::Vector3i& f : mesh.triangles) {
-    float data[12] = {0};
-    for (int k = 0; k < 3; ++k) {
-      for (int c = 0; c < 3; ++c) data[3 + 3 * k + c] = static_cast<float>(mesh.vertices[f[k]][c]);
-    }
-    out.append(reinterpret_cast<const char*>(data), sizeof data);
-    out.append(2, '\0');
-  }
-  return out;
-}
-
 TEST(MeshIoTest, RotorCapWithZeroNormalsLoadsClosedAndOutward) {
   MeshReport report;
   const TriangleMesh mesh =
@@ -147,7 +132,7 @@ TEST(MeshIoTest, BinaryStlObjAndPlyGiveTheSameBox) {
   for (const auto& v : box.vertices) ply << v.x() << " " << v.y() << " " << v.z() << "\n";
   for (const auto& f : box.triangles) ply << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
   for (const std::string& path :
-       {dir.Write("box.stl", BinaryStl(box)), dir.Write("box.obj", obj.str()),
+       {dir.Write("box.stl", BinaryStl(box, 1.0)), dir.Write("box.obj", obj.str()),
         dir.Write("box.ply", ply.str())}) {
     MeshReport report;
     const TriangleMesh mesh = LoadMesh(path, MeshLoadOptions{}, &report);
@@ -162,6 +147,19 @@ TEST(MeshIoTest, ScaleConvertsMillimetres) {
   const std::string path = dir.Write("box_mm.stl", AsciiStl(MakeBoxMesh({100, 200, 300})));
   const TriangleMesh mesh = LoadMesh(path, {1e-3, HolePolicy::kError}, nullptr);
   EXPECT_NEAR(mesh.SignedVolume(), 0.006, 1e-12);
+}
+
+// What BinaryStl writes reads back as the same solid, in the file's units.
+TEST(MeshIoTest, BinaryStlWritesWhatLoadMeshReadsBack) {
+  const TriangleMesh box = MakeBoxMesh({0.1, 0.02, 0.005});
+  const std::string bytes = BinaryStl(box, 1000);
+  EXPECT_EQ(bytes.size(), 84u + 50u * 12u);
+  testing::TempDir dir;
+  const TriangleMesh mesh =
+      LoadMesh(dir.Write("jaw.stl", bytes), {1e-3, HolePolicy::kError}, nullptr);
+  EXPECT_EQ(mesh.triangles.size(), 12u);
+  EXPECT_NEAR(mesh.SignedVolume(), 1e-5, 1e-12);
+  EXPECT_TRUE(mesh.Bounds().isApprox(box.Bounds(), 1e-6));
 }
 
 TEST(MeshIoTest, InsideOutMeshIsFlipped) {

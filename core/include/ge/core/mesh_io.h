@@ -25,6 +25,11 @@ struct MeshLoadOptions {
 /// holes == kCap) throws InputError naming the file and the counts. `report` may be null.
 TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options, MeshReport* report);
 
+/// The mesh as a binary STL file's bytes, its coordinates multiplied by `scale` (1000 for a
+/// file in mm); each facet's normal from its winding. Write them with a whole-or-nothing
+/// write: a printer's slicer given half a file prints half a jaw.
+std::string BinaryStl(const TriangleMesh& mesh, double scale);
+
 /// Merges vertices closer than `tolerance` (m), drops degenerate triangles, then checks
 /// the edges and, if the mesh is closed and wound inwards, flips it. Exposed for tests and
 /// for meshes built in code.

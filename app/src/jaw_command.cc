@@ -1,0 +1,42 @@
+// `gripper-eval jaw G.yaml --stl OUT.stl`: a gripper's jaw as a mesh to print.
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "ge/core/gripper.h"
+#include "ge/core/gripper_file.h"
+#include "ge/core/mesh_io.h"
+#include "output.h"
+
+namespace ge::app {
+namespace {
+
+struct JawOptions {
+  std::string gripper;
+  std::string stl;
+};
+
+void RunJaw(const JawOptions& options) {
+  const GripperDesign g = LoadGripperFile(options.gripper);
+  const TriangleMesh jaw = JawMesh(g);
+  WriteFileAtomically(options.stl, BinaryStl(jaw, 1000));
+  const Eigen::Vector3d size = 1000 * jaw.Bounds().sizes();
+  std::printf("-> %s: one jaw of %s, %zu triangles, %.1f x %.1f x %.1f mm, %.2f cm^3\n",
+              options.stl.c_str(), g.name.c_str(), jaw.triangles.size(), size.x(), size.y(),
+              size.z(), 1e6 * jaw.SignedVolume());
+}
+
+}  // namespace
+
+void AddJawCommand(CLI::App* app) {
+  auto options = std::make_shared<JawOptions>();
+  CLI::App* cmd =
+      app->add_subcommand("jaw", "Write a gripper's jaw as a binary STL in mm, ready to print");
+  cmd->add_option("gripper", options->gripper, "gripper file (YAML)")->required();
+  cmd->add_option("--stl", options->stl, "the mesh to write (.stl)")->required();
+  cmd->callback([options] { RunJaw(*options); });
+}
+
+}  // namespace ge::app
