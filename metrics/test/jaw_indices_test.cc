@@ -1,0 +1,69 @@
+#include "ge/metrics/jaw_indices.h"
+
+#include <cmath>
+
+#include "ge/core/jaw_mesh.h"
+#include "gtest/gtest.h"
+
+namespace ge::metrics {
+namespace {
+
+constexpr double kForce = 50;  // N
+
+JawParams BoxJaw() {
+  JawParams jaw;
+  jaw.length = 0.1;
+  jaw.width = 0.02;
+  jaw.depth = 0.025;
+  return jaw;
+}
+
+JawParams VCutJaw(double cut_depth) {
+  JawParams jaw = BoxJaw();
+  jaw.cutout.type = CutoutType::kPrismatic;
+  jaw.cutout.depth = cut_depth;
+  jaw.cutout.angle = M_PI / 2;
+  jaw.cutout.position = 0.03;
+  return jaw;
+}
+
+// A plain box jaw peaks at its base with the beam formula's 6 F L / (W D^2).
+TEST(JawStressTest, APlainBoxJawMatchesTheBeamFormula) {
+  const JawParams jaw = BoxJaw();
+  const JawStress s = CantileverStress(MakeJawMesh(jaw), kForce);
+  const double beam = 6 * kForce * jaw.length / (jaw.width * jaw.depth * jaw.depth);
+  EXPECT_NEAR(s.max, beam, 0.01 * beam);
+  EXPECT_LE(s.max, beam);
+  EXPECT_NEAR(s.at, -jaw.length, 0.001);
+  // Stress is linear in the force.
+  EXPECT_NEAR(CantileverStress(MakeJawMesh(jaw), 2 * kForce).max, 2 * s.max, 1e-9 * s.max);
+}
+
+// A cutout thins the sections it crosses: a deeper one raises the stress, and one deep
+// enough moves the peak from the base to the cut, where the beam formula holds on what is
+// left of the jaw's depth.
+TEST(JawStressTest, ADeeperCutoutRaisesTheStress) {
+  const JawStress shallow = CantileverStress(MakeJawMesh(VCutJaw(0.010)), kForce);
+  const JawStress deep = CantileverStress(MakeJawMesh(VCutJaw(0.015)), kForce);
+  const JawStress box = CantileverStress(MakeJawMesh(BoxJaw()), kForce);
+  EXPECT_NEAR(shallow.max, box.max, 1e-9 * box.max);  // the base still governs
+  EXPECT_GT(deep.max, 1.5 * box.max);
+  EXPECT_NEAR(deep.at, -0.03, 0.002);
+  const double left = 0.025 - 0.015;
+  const double at_cut = 6 * kForce * 0.03 / (0.02 * left * left);
+  EXPECT_NEAR(deep.max, at_cut, 0.05 * at_cut);
+}
+
+TEST(JawStressTest, IndicesFallFromOneToZeroAtTheirLimits) {
+  EXPECT_DOUBLE_EQ(StressIndex(0, 25e6), 1);
+  EXPECT_DOUBLE_EQ(StressIndex(10e6, 25e6), 0.6);
+  EXPECT_DOUBLE_EQ(StressIndex(30e6, 25e6), 0);
+  // A pair of 100 x 20 x 25 mm jaws is 100 cm^3, as their mesh says.
+  const double pair = 2 * MakeJawMesh(BoxJaw()).SignedVolume();
+  EXPECT_NEAR(pair, 100e-6, 1e-12);
+  EXPECT_NEAR(VolumeIndex(pair, 200e-6), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(VolumeIndex(pair, 50e-6), 0);
+}
+
+}  // namespace
+}  // namespace ge::metrics
