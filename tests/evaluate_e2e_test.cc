@@ -50,13 +50,22 @@ TEST(EvaluateExample, PrintsTheTableAndClumsyLosesToFlat) {
   EXPECT_LT(std::stoi(rows.at("g_clumsy")[kSuccess]), std::stoi(rows.at("c_flat")[kSuccess]));
   const nlohmann::json report = nlohmann::json::parse(ReadFile(dir.Path("ex/report.json")));
   ASSERT_EQ(report.size(), 7u);
+  std::map<std::string, nlohmann::json> by_gripper;
   for (const auto& r : report) {
     EXPECT_GT(r["counts"]["episodes"].get<int>(), 0) << r["gripper"];
     EXPECT_TRUE(r.contains("W20"));
+    by_gripper[r["gripper"]] = r;
   }
+  // The jaws' own indices: flat jaw c (5 mm thick) bends past the 25 MPa limit at 50 N and
+  // takes a quarter of the material of jaw a (25 mm).
+  EXPECT_EQ(by_gripper.at("c_flat")["stress_index"], 0.0);
+  EXPECT_GT(by_gripper.at("a_standard")["stress_index"].get<double>(), 0.9);
+  EXPECT_NEAR(by_gripper.at("a_standard")["jaw"]["volume_cm3"].get<double>(), 100, 1e-6);
+  EXPECT_NEAR(by_gripper.at("c_flat")["jaw"]["volume_cm3"].get<double>(), 25, 1e-6);
   // runs.csv: the study's per-run layout, every count, the same metrics as metrics.csv.
   const std::string runs_csv = ReadFile(dir.Path("ex/runs.csv"));
   EXPECT_EQ(runs_csv.rfind("task,gripper,seed,S,C,W,W20,draws,", 0), 0u) << runs_csv;
+  EXPECT_NE(runs_csv.find(",stress_index,volume_index\n"), std::string::npos) << runs_csv;
   const auto runs = ReadCsv(dir.Path("ex/runs.csv"));
   ASSERT_EQ(runs.size(), 7u);
   for (const auto& [gripper, cells] : rows) {

@@ -24,6 +24,8 @@ TEST(JawCommand, WritesTheCutoutJawInMillimetres) {
   const testing::RunResult run = testing::RunTool("jaw " + gripper + " --stl " + stl);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("one jaw of e_cutout"));
+  EXPECT_THAT(run.output, HasSubstr("stress at 50 N on the TCP: "));
+  EXPECT_THAT(run.output, HasSubstr("volume of the pair: 93.07 cm^3"));
   const TriangleMesh printed = LoadMesh(stl, {1e-3, HolePolicy::kError}, nullptr);
   const TriangleMesh jaw = JawMesh(LoadGripperFile(gripper));
   EXPECT_EQ(printed.triangles.size(), jaw.triangles.size());

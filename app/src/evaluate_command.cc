@@ -41,6 +41,7 @@ nlohmann::ordered_json ReportJson(const TaskSpec& task, const Scored& s,
   report["settings"] = settings;  // with how the map was simulated
   if (!e.map_geometry.empty()) report["settings"]["map"]["simulated_as"] = e.map_geometry;
   report["settling"] = e.settling;
+  report["jaw"] = pipeline::JawJson(e.jaw);
   if (e.bin) report["bin"] = pipeline::BinPickJson(*e.bin);
   report["thresholds"] = {{"w_min", task.thresholds.w_min},
                           {"i_max", task.thresholds.i_max},
@@ -190,7 +191,7 @@ void RunEvaluate(const EvaluateOptions& options) {
     const nlohmann::ordered_json summary = pipeline::RunSummaryJson(e);
     if (db) db->FinishRun(run, summary.dump());
     RunRow row = MakeRunRow(task.name, gripper.name, seed, e.metrics,
-                            static_cast<std::int64_t>(e.episodes.size()), summary.at("counts"));
+                            static_cast<std::int64_t>(e.episodes.size()), summary);
     scored.push_back({std::move(e), std::move(row)});
   }
   PrintTable(task, scored, seed);

@@ -1,4 +1,5 @@
-// `gripper-eval jaw G.yaml --stl OUT.stl`: a gripper's jaw as a mesh to print.
+// `gripper-eval jaw G.yaml --stl OUT.stl`: a gripper's jaw as a mesh to print, with its
+// stress and volume indices.
 
 #include <cstdio>
 #include <memory>
@@ -8,6 +9,7 @@
 #include "ge/core/gripper.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/mesh_io.h"
+#include "ge/metrics/jaw_indices.h"
 #include "output.h"
 
 namespace ge::app {
@@ -26,6 +28,14 @@ void RunJaw(const JawOptions& options) {
   std::printf("-> %s: one jaw of %s, %zu triangles, %.1f x %.1f x %.1f mm, %.2f cm^3\n",
               options.stl.c_str(), g.name.c_str(), jaw.triangles.size(), size.x(), size.y(),
               size.z(), 1e6 * jaw.SignedVolume());
+  const metrics::JawIndices indices =
+      metrics::JawIndicesOf(jaw, g.max_force, g.tcp_offset, g.stress_limit, g.volume_limit);
+  std::printf(
+      "stress at %g N on the TCP: %.2f MPa, %.1f mm behind the tip; index %.3f (limit %g MPa)\n",
+      g.max_force, indices.stress.max / 1e6, -1e3 * indices.stress.at, indices.stress_index,
+      g.stress_limit / 1e6);
+  std::printf("volume of the pair: %.2f cm^3; index %.3f (limit %g cm^3)\n", 1e6 * indices.volume,
+              indices.volume_index, 1e6 * g.volume_limit);
 }
 
 }  // namespace

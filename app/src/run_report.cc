@@ -10,8 +10,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-std::string Cell(const std::optional<double>& x) { return x ? CsvNumber(*x) : std::string(); }
-
 std::int64_t CountOf(const RunRow& row, const std::string& name) {
   const auto it = std::find_if(row.counts.begin(), row.counts.end(),
                                [&](const auto& count) { return count.first == name; });
@@ -23,9 +21,13 @@ std::int64_t CountOf(const RunRow& row, const std::string& name) {
 
 RunRow MakeRunRow(const std::string& task, const std::string& gripper, std::uint64_t seed,
                   const metrics::GripperMetrics& metrics, std::int64_t episodes,
-                  const nlohmann::ordered_json& summary_counts) {
-  RunRow row{task, gripper, metrics::MetricsOfSeed(seed, metrics), {}};
-  for (const auto& [name, value] : summary_counts.items()) {
+                  const nlohmann::ordered_json& summary) {
+  RunRow row{task, gripper, metrics::MetricsOfSeed(seed, metrics), {}, {}, {}};
+  if (const auto jaw = summary.find("jaw"); jaw != summary.end()) {
+    row.stress_index = jaw->at("stress_index").get<double>();
+    row.volume_index = jaw->at("volume_index").get<double>();
+  }
+  for (const auto& [name, value] : summary.at("counts").items()) {
     if (value.is_number_integer()) row.counts.emplace_back(name, value.get<std::int64_t>());
   }
   const metrics::MetricCounts& c = metrics.counts;
@@ -53,13 +55,13 @@ std::string RunsCsv(const std::vector<RunRow>& rows, const std::vector<std::stri
   }
   std::string csv = "task,gripper,seed,S,C,W,W20";
   for (const std::string& name : names) csv += "," + name;
-  csv += "\n";
+  csv += ",stress_index,volume_index\n";
   for (const RunRow& row : rows) {
     const metrics::SeedMetrics& m = row.metrics;
-    csv += row.task + "," + row.gripper + "," + std::to_string(m.seed) + "," + Cell(m.S) + "," +
-           Cell(m.C) + "," + Cell(m.W) + "," + Cell(m.W20);
+    csv += row.task + "," + row.gripper + "," + std::to_string(m.seed) + "," + CsvCell(m.S) + "," +
+           CsvCell(m.C) + "," + CsvCell(m.W) + "," + CsvCell(m.W20);
     for (const std::string& name : names) csv += "," + std::to_string(CountOf(row, name));
-    csv += "\n";
+    csv += "," + CsvCell(row.stress_index) + "," + CsvCell(row.volume_index) + "\n";
   }
   return csv;
 }
@@ -74,12 +76,16 @@ nlohmann::ordered_json RunJson(const RunRow& row) {
           {"C", JsonOrNull(row.metrics.C)},
           {"W", JsonOrNull(row.metrics.W)},
           {"W20", JsonOrNull(row.metrics.W20)},
+          {"stress_index", JsonOrNull(row.stress_index)},
+          {"volume_index", JsonOrNull(row.volume_index)},
           {"counts", counts}};
 }
 
 nlohmann::ordered_json JsonOrNull(const std::optional<double>& x) {
   return x ? Json(*x) : Json(nullptr);
 }
+
+std::string CsvCell(const std::optional<double>& x) { return x ? CsvNumber(*x) : std::string(); }
 
 std::string CsvNumber(double x) {
   char text[32];

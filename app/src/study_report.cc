@@ -44,6 +44,7 @@ struct GripperResult {
   GripperSummary summary;  // what the plots and the table show
   metrics::SeedStatistics statistics;
   std::vector<std::string> count_names;
+  std::optional<double> stress_index, volume_index;  // the gripper's, the same on every seed
 };
 
 StudyLayout ReadLayout(const store::Store& db, const std::string& store_path) {
@@ -78,7 +79,7 @@ StoredRun ReadRun(const store::Store& db, const store::RunRecord& record) {
   // The sampler's counts live in the summary; the databases' in their stages.
   const Json summary = Json::parse(record.summary_json);
   return {MakeRunRow(record.info.task_file, record.info.gripper_file, record.info.seed, m,
-                     static_cast<std::int64_t>(episodes.size()), summary.at("counts")),
+                     static_cast<std::int64_t>(episodes.size()), summary),
           Json::parse(record.info.settings_json).value("map", Json()), summary.contains("bin")};
 }
 
@@ -118,6 +119,8 @@ GripperResult SummarizeGripper(const std::vector<const RunRow*>& rows) {
   const metrics::SeedStatistics& s = result.statistics;
   result.summary = {rows.front()->gripper, s.S, s.C, s.W, s.W20, std::move(repeats)};
   for (const auto& [name, value] : rows.front()->counts) result.count_names.push_back(name);
+  result.stress_index = rows.front()->stress_index;
+  result.volume_index = rows.front()->volume_index;
   return result;
 }
 
@@ -128,7 +131,7 @@ std::string Cells(const std::optional<metrics::Spread>& s) {
 std::string MetricsCsvHeader(const GripperResult& g) {
   std::string header = "task,gripper,seeds,S_mean,S_sd,C_mean,C_sd,W_mean,W_sd,W20_mean,W20_sd";
   for (const std::string& name : g.count_names) header += "," + name + "_mean," + name + "_sd";
-  return header + "\n";
+  return header + ",stress_index,volume_index\n";
 }
 
 std::string MetricsCsvRow(const std::string& task, const GripperResult& g) {
@@ -138,7 +141,7 @@ std::string MetricsCsvRow(const std::string& task, const GripperResult& g) {
   for (const metrics::Spread& count : s.counts) {
     row += "," + CsvNumber(count.mean) + "," + CsvNumber(count.stddev);
   }
-  return row + "\n";
+  return row + "," + CsvCell(g.stress_index) + "," + CsvCell(g.volume_index) + "\n";
 }
 
 Json SpreadJson(const std::optional<metrics::Spread>& s) {
@@ -158,6 +161,8 @@ Json GripperJson(const GripperResult& g) {
           {"C", SpreadJson(s.C)},
           {"W", SpreadJson(s.W)},
           {"W20", SpreadJson(s.W20)},
+          {"stress_index", JsonOrNull(g.stress_index)},
+          {"volume_index", JsonOrNull(g.volume_index)},
           {"counts", counts}};
 }
 

@@ -38,7 +38,8 @@ std::vector<GraspRecord> Grasps(int n) {
 }
 
 // A complete study run of task `task` with 4 filtered targets and `samples` filtered samples;
-// the coverage filter keeps every held target. A bin's run has the bin in its summary.
+// the coverage filter keeps every held target. A bin's run has the bin in its summary;
+// gripper a's runs have its jaw's indices, b's are from a store older than them.
 void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, int draws,
             int samples, const std::vector<EpisodeRecord>& episodes, const std::string& task = "t",
             bool bin = false) {
@@ -60,6 +61,7 @@ void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, in
                                    {"filtered_targets", 4},
                                    {"sampler_exhausted", false}}}};
   if (bin) summary["bin"] = nlohmann::ordered_json::object();
+  if (gripper == "a") summary["jaw"] = {{"stress_index", 0.75}, {"volume_index", 0.25}};
   db->FinishRun(run, summary.dump());
 }
 
@@ -94,27 +96,28 @@ TEST(StudyReportTest, MetricsAreMeansAndSdsOverTheSeedsInTheStore) {
   EXPECT_EQ(report.present, 3);
   // a: S (0.5, 0.25): mean 0.375, sd sqrt(2 * 0.125^2) = 0.125 sqrt(2); draws (10, 12): 11,
   // sqrt(2); b: one seed, sd 0, W and W20 empty.
-  EXPECT_EQ(ReadFile(dir.Path("out/metrics.csv")),
-            "task,gripper,seeds,S_mean,S_sd,C_mean,C_sd,W_mean,W_sd,W20_mean,W20_sd,draws_mean,"
-            "draws_sd,filtered_samples_mean,filtered_samples_sd,filtered_targets_mean,"
-            "filtered_targets_sd,episodes_mean,episodes_sd,success_mean,success_sd,"
-            "interference_mean,interference_sd,covered_mean,covered_sd,failure_mean,failure_sd,"
-            "unstable_mean,unstable_sd,"
-            "missed_mean,missed_sd,dropped_mean,dropped_sd,slipped_mean,slipped_sd,"
-            "low_wrench_mean,low_wrench_sd,fixed_collision_mean,fixed_collision_sd,blocked_mean,"
-            "blocked_sd,unreachable_mean,unreachable_sd\n"
-            "t,a,2,0.375,0.17677669529663689,0.5,0.35355339059327379,0.3125,0.088388347648318447,"
-            "0.375,0.17677669529663689,11,1.4142135623730951,4,0,4,0,4,0,1.5,0.70710678118654757,"
-            "0.5,0.70710678118654757,2,1.4142135623730951,2,1.4142135623730951,0,0,1,0,0.5,"
-            "0.70710678118654757,0,0,"
-            "0.5,0.70710678118654757,0,0,0,0,0,0\n"
-            "t,b,1,0,0,0,0,,,,,8,0,2,0,4,0,4,0,0,0,0,0,0,0,4,0,0,0,4,0,0,0,0,0,0,0,0,0,0,0,0,0\n");
+  EXPECT_EQ(
+      ReadFile(dir.Path("out/metrics.csv")),
+      "task,gripper,seeds,S_mean,S_sd,C_mean,C_sd,W_mean,W_sd,W20_mean,W20_sd,draws_mean,"
+      "draws_sd,filtered_samples_mean,filtered_samples_sd,filtered_targets_mean,"
+      "filtered_targets_sd,episodes_mean,episodes_sd,success_mean,success_sd,"
+      "interference_mean,interference_sd,covered_mean,covered_sd,failure_mean,failure_sd,"
+      "unstable_mean,unstable_sd,"
+      "missed_mean,missed_sd,dropped_mean,dropped_sd,slipped_mean,slipped_sd,"
+      "low_wrench_mean,low_wrench_sd,fixed_collision_mean,fixed_collision_sd,blocked_mean,"
+      "blocked_sd,unreachable_mean,unreachable_sd,stress_index,volume_index\n"
+      "t,a,2,0.375,0.17677669529663689,0.5,0.35355339059327379,0.3125,0.088388347648318447,"
+      "0.375,0.17677669529663689,11,1.4142135623730951,4,0,4,0,4,0,1.5,0.70710678118654757,"
+      "0.5,0.70710678118654757,2,1.4142135623730951,2,1.4142135623730951,0,0,1,0,0.5,"
+      "0.70710678118654757,0,0,"
+      "0.5,0.70710678118654757,0,0,0,0,0,0,0.75,0.25\n"
+      "t,b,1,0,0,0,0,,,,,8,0,2,0,4,0,4,0,0,0,0,0,0,0,4,0,0,0,4,0,0,0,0,0,0,0,0,0,0,0,0,0,,\n");
   const std::string runs = ReadFile(dir.Path("out/runs.csv"));
   EXPECT_EQ(runs.substr(0, runs.find('\n')),
             "task,gripper,seed,S,C,W,W20,draws,filtered_samples,filtered_targets,episodes,"
             "success,interference,covered,failure,unstable,missed,dropped,slipped,low_wrench,"
-            "fixed_collision,blocked,unreachable");
-  EXPECT_THAT(runs, HasSubstr("\nt,b,1,0,0,,,8,2,4,4,0,0,0,4,0,4,0,0,0,0,0,0\n"));
+            "fixed_collision,blocked,unreachable,stress_index,volume_index");
+  EXPECT_THAT(runs, HasSubstr("\nt,b,1,0,0,,,8,2,4,4,0,0,0,4,0,4,0,0,0,0,0,0,,\n"));
   ASSERT_EQ(report.tasks.size(), 1u);
   ASSERT_EQ(report.tasks[0].grippers.size(), 2u);
   EXPECT_EQ(report.tasks[0].grippers[0].repeats.size(), 2u);

@@ -1,8 +1,24 @@
 #include "ge/core/params.h"
 
+#include <cmath>
 #include <sstream>
 
-namespace ge::internal {
+namespace ge {
+
+UnitSuffix SuffixOf(FieldKind kind) {
+  switch (kind) {
+    case FieldKind::kAngle:
+      return {"_deg", "degrees", M_PI / 180};
+    case FieldKind::kStress:
+      return {"_mpa", "MPa", 1e6};
+    case FieldKind::kVolume:
+      return {"_cm3", "cm^3", 1e-6};
+    default:
+      return {};
+  }
+}
+
+namespace internal {
 
 std::string FormatNumber(double x) {
   std::ostringstream out;
@@ -26,7 +42,8 @@ std::string ChoiceMust(const std::vector<std::string>& choices) {
 }
 
 std::string DisplayKey(const FieldInfo& info) {
-  return info.kind == FieldKind::kAngle ? info.key + "_deg" : info.key;
+  const char* suffix = SuffixOf(info.kind).suffix;
+  return suffix ? info.key + suffix : info.key;
 }
 
 void ThrowInvalidField(const std::string& section, const FieldInfo& info,
@@ -35,4 +52,5 @@ void ThrowInvalidField(const std::string& section, const FieldInfo& info,
   throw InputError(prefix + DisplayKey(info) + " (" + value + ") must " + info.must);
 }
 
-}  // namespace ge::internal
+}  // namespace internal
+}  // namespace ge

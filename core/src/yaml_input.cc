@@ -12,6 +12,15 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
+// Every way a file may spell `key`: bare, in mm, or with a unit suffix.
+std::vector<std::string> KeyForms(const std::string& key) {
+  std::vector<std::string> forms{key, key + "_mm"};
+  for (FieldKind kind : {FieldKind::kAngle, FieldKind::kStress, FieldKind::kVolume}) {
+    forms.push_back(key + SuffixOf(kind).suffix);
+  }
+  return forms;
+}
+
 std::string Describe(const YAML::Node& value) {
   if (!value.IsDefined() || value.IsNull()) return "missing";
   if (value.IsScalar()) return value.Scalar();
@@ -98,7 +107,7 @@ std::optional<MapReader> MapReader::MaybeMap(const std::string& key) {
 void MapReader::Fail(const std::string& given_key, const std::string& must) const {
   // Blame the key as the file spells it: `length` may have been given as `length_mm`.
   std::string key = given_key;
-  for (const std::string& form : {given_key + "_mm", given_key + "_deg"}) {
+  for (const std::string& form : KeyForms(given_key)) {
     if (!Has(given_key) && Has(form)) key = form;
   }
   const YAML::Node value = node_[key];
@@ -107,7 +116,7 @@ void MapReader::Fail(const std::string& given_key, const std::string& must) cons
     for (const auto& entry : node_) {
       const std::string present = KeyText(file_, prefix_, entry.first);
       if (known_.count(present)) continue;
-      for (const std::string& form : {key, key + "_mm", key + "_deg"}) {
+      for (const std::string& form : KeyForms(key)) {
         if (EditDistance(present, form) < kSuggestDistance) {
           ThrowInputError(
               LocationOf(file_, entry.first),
@@ -191,13 +200,18 @@ double MapReader::Length(const std::string& key, const std::optional<double>& fa
 }
 
 double MapReader::Angle(const std::string& key, const std::optional<double>& fallback_rad) {
-  const std::string name = key + "_deg";
+  return Suffixed(key, SuffixOf(FieldKind::kAngle), fallback_rad);
+}
+
+double MapReader::Suffixed(const std::string& key, const UnitSuffix& unit,
+                           const std::optional<double>& fallback_si) {
+  const std::string name = key + unit.suffix;
   if (!Has(name)) {
     known_.insert(name);
-    if (!fallback_rad) Fail(name, "be given (in degrees)");
-    return *fallback_rad;
+    if (!fallback_si) Fail(name, std::string("be given (in ") + unit.unit + ")");
+    return *fallback_si;
   }
-  return kDegToRad * Number(name, std::nullopt);
+  return unit.to_si * Number(name, std::nullopt);
 }
 
 Eigen::Vector3d MapReader::Vector(const std::string& key,
@@ -280,7 +294,9 @@ void ReadField(MapReader& in, const FieldInfo& info, double* value) {
       *value = in.Length(info.key, Fallback(info, *value));
       return;
     case FieldKind::kAngle:
-      *value = in.Angle(info.key, Fallback(info, *value));
+    case FieldKind::kStress:
+    case FieldKind::kVolume:
+      *value = in.Suffixed(info.key, SuffixOf(info.kind), Fallback(info, *value));
       return;
     default:
       GE_DEMAND(info.kind == FieldKind::kNumber);
@@ -327,7 +343,7 @@ void ReadField(MapReader& in, const FieldInfo& info, std::optional<Eigen::Aligne
 }
 
 void FailField(const MapReader& in, const FieldInfo& info, const std::string& default_value) {
-  for (const std::string& form : {info.key, info.key + "_mm", info.key + "_deg"}) {
+  for (const std::string& form : KeyForms(info.key)) {
     if (in.Has(form)) in.Fail(info.key, info.must);
   }
   ThrowInputError(

@@ -50,6 +50,9 @@ class MapReader {
   double Length(const std::string& key, const std::optional<double>& fallback_m);
   /// An angle given as `key_deg`; returns radians.
   double Angle(const std::string& key, const std::optional<double>& fallback_rad);
+  // A number given only as key + unit.suffix, in SI.
+  double Suffixed(const std::string& key, const UnitSuffix& unit,
+                  const std::optional<double>& fallback_si);
   Eigen::Vector3d Vector(const std::string& key, const std::optional<Eigen::Vector3d>& fallback);
   /// A length triple given as `key` (m) or `key_mm`.
   Eigen::Vector3d LengthVector(const std::string& key,

@@ -52,6 +52,26 @@ max_force: 50
   EXPECT_DOUBLE_EQ(f.jaw.cutout.position, 0.02);
 }
 
+// The jaw's limits for its indices: MPa and cm^3 in the file, SI in code; 25 MPa and
+// 200 cm^3 unless given; a limit of zero is refused with its line.
+TEST(GripperFileTest, ReadsTheStressAndVolumeLimits) {
+  testing::TempDir dir;
+  const GripperDesign plain = LoadGripperFile(dir.Write("a.yaml", kStandard));
+  EXPECT_DOUBLE_EQ(plain.stress_limit, 25e6);
+  EXPECT_DOUBLE_EQ(plain.volume_limit, 200e-6);
+  const GripperDesign strong = LoadGripperFile(dir.Write(
+      "s.yaml", std::string(kStandard) + "stress_limit_mpa: 60\nvolume_limit_cm3: 150\n"));
+  EXPECT_DOUBLE_EQ(strong.stress_limit, 60e6);
+  EXPECT_DOUBLE_EQ(strong.volume_limit, 150e-6);
+  const std::string zero = dir.Write("z.yaml", std::string(kStandard) + "stress_limit_mpa: 0\n");
+  EXPECT_THAT([&] { LoadGripperFile(zero); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("z.yaml:10:19: stress_limit_mpa (0) must be positive (MPa)")));
+  const std::string pa = dir.Write("pa.yaml", std::string(kStandard) + "stress_limit: 25e6\n");
+  EXPECT_THAT([&] { LoadGripperFile(pa); },
+              ThrowsMessage<InputError>(HasSubstr("unknown key stress_limit")));
+}
+
 TEST(GripperFileTest, NegativeLengthNamesLineAndKey) {
   testing::TempDir dir;
   std::string text = kStandard;

@@ -62,22 +62,22 @@ Section Slice(const TriangleMesh& mesh, double z0) {
 
 }  // namespace
 
-JawStress CantileverStress(const TriangleMesh& jaw_J, double force, int sections) {
+JawStress CantileverStress(const TriangleMesh& jaw_J, double force, double load, int sections) {
   GE_DEMAND(!jaw_J.triangles.empty() && force >= 0 && sections >= 1);
   const Eigen::AlignedBox3d bounds = jaw_J.Bounds();
   const double base = bounds.min().z();
-  const double tip = bounds.max().z();
-  GE_DEMAND(tip > base);
+  const double z_load = bounds.max().z() - load;
+  GE_DEMAND(load >= 0 && z_load > base);
   JawStress out;
   out.at = base;
   for (int k = 0; k < sections; ++k) {
-    const double z = base + (k + 0.5) / sections * (tip - base);
+    const double z = base + (k + 0.5) / sections * (z_load - base);
     const Section s = Slice(jaw_J, z);
     if (!(s.area > 0)) continue;
     const double y_c = s.first_y / s.area;
     const double inertia = s.second_y - s.area * y_c * y_c;
     const double fibre = std::max(s.y_max - y_c, y_c - s.y_min);
-    const double stress = force * (tip - z) * fibre / inertia;
+    const double stress = force * (z_load - z) * fibre / inertia;
     if (stress > out.max) {
       out.max = stress;
       out.at = z;
@@ -94,6 +94,16 @@ double StressIndex(double stress, double limit) {
 double VolumeIndex(double volume, double limit) {
   GE_DEMAND(limit > 0);
   return std::max(0.0, 1 - volume / limit);
+}
+
+JawIndices JawIndicesOf(const TriangleMesh& jaw_J, double force, double load, double stress_limit,
+                        double volume_limit) {
+  JawIndices out;
+  out.stress = CantileverStress(jaw_J, force, load);
+  out.stress_index = StressIndex(out.stress.max, stress_limit);
+  out.volume = 2 * jaw_J.SignedVolume();
+  out.volume_index = VolumeIndex(out.volume, volume_limit);
+  return out;
 }
 
 }  // namespace ge::metrics

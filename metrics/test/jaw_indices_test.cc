@@ -27,25 +27,43 @@ JawParams VCutJaw(double cut_depth) {
   return jaw;
 }
 
-// A plain box jaw peaks at its base with the beam formula's 6 F L / (W D^2).
+constexpr double kTcp = 0.02;  // m behind the tip
+
+// A plain box jaw peaks at its base with the beam formula's 6 F a / (W D^2), a the load's
+// lever.
 TEST(JawStressTest, APlainBoxJawMatchesTheBeamFormula) {
   const JawParams jaw = BoxJaw();
-  const JawStress s = CantileverStress(MakeJawMesh(jaw), kForce);
-  const double beam = 6 * kForce * jaw.length / (jaw.width * jaw.depth * jaw.depth);
+  const JawStress s = CantileverStress(MakeJawMesh(jaw), kForce, kTcp);
+  const double beam = 6 * kForce * (jaw.length - kTcp) / (jaw.width * jaw.depth * jaw.depth);
   EXPECT_NEAR(s.max, beam, 0.01 * beam);
   EXPECT_LE(s.max, beam);
   EXPECT_NEAR(s.at, -jaw.length, 0.001);
   // Stress is linear in the force.
-  EXPECT_NEAR(CantileverStress(MakeJawMesh(jaw), 2 * kForce).max, 2 * s.max, 1e-9 * s.max);
+  EXPECT_NEAR(CantileverStress(MakeJawMesh(jaw), 2 * kForce, kTcp).max, 2 * s.max, 1e-9 * s.max);
+}
+
+// A knife-edge chamfer (jaw b's) thins only the sections ahead of the TCP, where the
+// bending moment is small: loaded at the TCP it is as strong as the box. Loaded at the
+// knife's edge itself the stress has no bound, and grows as the sections get nearer it.
+TEST(JawStressTest, AKnifeEdgeIsAsStrongAsTheBoxBehindTheTcp) {
+  JawParams knife = BoxJaw();
+  knife.chamfer_depth = knife.depth;
+  knife.chamfer_angle = M_PI / 4;
+  const double box = CantileverStress(MakeJawMesh(BoxJaw()), kForce, kTcp).max;
+  EXPECT_NEAR(CantileverStress(MakeJawMesh(knife), kForce, kTcp).max, box, 1e-9 * box);
+  const double coarse = CantileverStress(MakeJawMesh(knife), kForce, 0, 100).max;
+  const double fine = CantileverStress(MakeJawMesh(knife), kForce, 0, 400).max;
+  EXPECT_GT(coarse, box);
+  EXPECT_GT(fine, 3 * coarse);
 }
 
 // A cutout thins the sections it crosses: a deeper one raises the stress, and one deep
 // enough moves the peak from the base to the cut, where the beam formula holds on what is
 // left of the jaw's depth.
 TEST(JawStressTest, ADeeperCutoutRaisesTheStress) {
-  const JawStress shallow = CantileverStress(MakeJawMesh(VCutJaw(0.010)), kForce);
-  const JawStress deep = CantileverStress(MakeJawMesh(VCutJaw(0.015)), kForce);
-  const JawStress box = CantileverStress(MakeJawMesh(BoxJaw()), kForce);
+  const JawStress shallow = CantileverStress(MakeJawMesh(VCutJaw(0.010)), kForce, 0);
+  const JawStress deep = CantileverStress(MakeJawMesh(VCutJaw(0.015)), kForce, 0);
+  const JawStress box = CantileverStress(MakeJawMesh(BoxJaw()), kForce, 0);
   EXPECT_NEAR(shallow.max, box.max, 1e-9 * box.max);  // the base still governs
   EXPECT_GT(deep.max, 1.5 * box.max);
   EXPECT_NEAR(deep.at, -0.03, 0.002);

@@ -101,12 +101,21 @@ nlohmann::ordered_json ApproachJson(const ApproachSummary& a) {
           {"planning_share_of_time", a.share}};
 }
 
+nlohmann::ordered_json JawJson(const metrics::JawIndices& jaw) {
+  return {{"stress_mpa", jaw.stress.max / 1e6},
+          {"stress_at_mm", jaw.stress.at * 1e3},
+          {"stress_index", jaw.stress_index},
+          {"volume_cm3", jaw.volume * 1e6},
+          {"volume_index", jaw.volume_index}};
+}
+
 nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
   nlohmann::ordered_json counts = CountsJson(e.databases);
   counts["sampler_exhausted"] = e.databases.sampler_exhausted;
   counts["straight"] = e.approach.straight;
   counts["planned"] = e.approach.planned;
   nlohmann::ordered_json summary = {{"counts", counts},
+                                    {"jaw", JawJson(e.jaw)},
                                     {"approach", ApproachJson(e.approach)},
                                     {"collision_geometry", e.object_geometry},
                                     {"map_geometry", e.map_geometry},

@@ -57,6 +57,8 @@ struct GripperDesign {
   double max_force{50};                  // N, closing force limit
   double max_speed{0.1};                 // m/s, per jaw
   double friction{0.4};                  // Coulomb coefficient of the jaw material
+  double stress_limit{25e6};    // Pa, the jaw's allowed bending stress (the stress index's 0)
+  double volume_limit{200e-6};  // m^3, both jaws' volume at which the volume index reaches 0
   GripperBase base;
 
   /// Length of the jaw along z (from the parameters or the mesh's extent).

@@ -25,6 +25,8 @@ enum class FieldKind {
   kInteger,       // `key: 20`
   kLength,        // `key: 0.01` in m, or `key_mm: 10`
   kAngle,         // `key_deg: 15`; radians in code
+  kStress,        // `key_mpa: 25`; Pa in code
+  kVolume,        // `key_cm3: 200`; m^3 in code
   kBool,          // `key: true`
   kChoice,        // `key: rrt`, one of `choices`
   kVector,        // `key: [x, y, z]`
@@ -32,9 +34,18 @@ enum class FieldKind {
   kBox,           // `key: {min: [x, y, z], max: [x, y, z]}`, each a length vector
 };
 
+/// How a kind written only with a unit suffix (`key_deg`, `key_mpa`, `key_cm3`) is read:
+/// the suffix, what it is called, and the factor from it to SI. Other kinds have none.
+struct UnitSuffix {
+  const char* suffix{nullptr};
+  const char* unit{nullptr};
+  double to_si{1};
+};
+UnitSuffix SuffixOf(FieldKind kind);
+
 /// The part of a field that does not depend on its struct.
 struct FieldInfo {
-  std::string key;  // as in the file, without the `_mm` or `_deg` suffix
+  std::string key;  // as in the file, without the `_mm` or another unit suffix
   FieldKind kind{FieldKind::kNumber};
   std::string must;                  // "be positive (m)": what a valid value is
   std::vector<std::string> choices;  // kChoice only
@@ -108,6 +119,16 @@ ParamField<P> AngleField(const char* key, double P::*member, internal::Check<P> 
                          const char* must) {
   return internal::MakeField(key, FieldKind::kAngle, member, ok, must);
 }
+template <typename P>
+ParamField<P> StressField(const char* key, double P::*member, internal::Check<P> ok,
+                          const char* must) {
+  return internal::MakeField(key, FieldKind::kStress, member, ok, must);
+}
+template <typename P>
+ParamField<P> VolumeField(const char* key, double P::*member, internal::Check<P> ok,
+                          const char* must) {
+  return internal::MakeField(key, FieldKind::kVolume, member, ok, must);
+}
 template <typename P, typename Int>
 ParamField<P> IntegerField(const char* key, Int P::*member, internal::Check<P> ok,
                            const char* must) {
@@ -167,8 +188,7 @@ std::string ParamField<P>::Describe(const P& p) const {
         using T = std::decay_t<decltype(p.*m)>;
         const T& value = p.*m;
         if constexpr (std::is_same_v<T, double>) {
-          return internal::FormatNumber(info.kind == FieldKind::kAngle ? value * 180 / M_PI
-                                                                       : value);
+          return internal::FormatNumber(value / SuffixOf(info.kind).to_si);
         } else if constexpr (std::is_same_v<T, bool>) {
           return value ? "true" : "false";
         } else if constexpr (std::is_same_v<T, std::string>) {

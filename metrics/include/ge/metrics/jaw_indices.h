@@ -8,24 +8,41 @@
 namespace ge::metrics {
 
 /// The jaw as a cantilever: fixed at its base (the mesh's lowest z in frame J), the gripper's
-/// whole force F on its tip (its highest z) along the closing axis y. Over cross-sections
-/// z = const, sigma(z) = M(z) c(z) / I(z): M = F (z_tip - z); I the section's second moment
-/// about its centroidal axis along x; c its farthest fibre from that axis. Chamfers and
-/// cutouts thin the sections they cross, so any jaw mesh gets its own figure.
+/// whole force F on it `load` behind its tip (its highest z), along the closing axis y. Over
+/// cross-sections z = const, sigma(z) = M(z) c(z) / I(z): M = F (z_load - z); I the
+/// section's second moment about its centroidal axis along x; c its farthest fibre from
+/// that axis. Chamfers and cutouts thin the sections they cross, so any jaw mesh gets its
+/// own figure. The gripper loads it at the TCP, where it holds the part: at the tip itself
+/// a knife edge (jaw b) would take a stress without bound, sigma ~ 1 / (distance from tip).
 struct JawStress {
   double max{0};  // Pa, the largest sigma over the sections
   double at{0};   // m, the z of that section in frame J
 };
 
-/// Over `sections` planes spread evenly along the jaw (section k at (k + 1/2) / sections of
-/// the way from the base): the base's own stress is 1 / (2 sections) above the last one's.
-/// Demands a closed, outward-wound mesh with some length along z, force >= 0, sections >= 1.
-JawStress CantileverStress(const TriangleMesh& jaw_J, double force, int sections = 400);
+/// Over `sections` planes spread evenly from the base to the load (section k at
+/// (k + 1/2) / sections of the way): the base's own stress is 1 / (2 sections) above the
+/// last one's. Demands a closed, outward-wound mesh with some length along z, force >= 0,
+/// 0 <= load < the jaw's length, sections >= 1.
+JawStress CantileverStress(const TriangleMesh& jaw_J, double force, double load,
+                           int sections = 400);
 
 /// max(0, 1 - stress / limit), limit > 0 (the original used 25 MPa for printed plastic).
 double StressIndex(double stress, double limit);
 
 /// max(0, 1 - volume / limit), for both jaws' volume (m^3) against limit > 0.
 double VolumeIndex(double volume, double limit);
+
+/// A gripper's jaw figures and their indices.
+struct JawIndices {
+  JawStress stress;        // under the gripper's whole force
+  double stress_index{0};  // against the gripper's stress limit
+  double volume{0};        // m^3, both jaws
+  double volume_index{0};  // against the gripper's volume limit
+};
+
+/// The indices of a pair of jaws `jaw_J` closed with `force` (N) on a part `load` (m) behind
+/// their tips, against the limits.
+JawIndices JawIndicesOf(const TriangleMesh& jaw_J, double force, double load, double stress_limit,
+                        double volume_limit);
 
 }  // namespace ge::metrics

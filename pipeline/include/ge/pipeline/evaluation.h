@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ge/metrics/gripper_metrics.h"
+#include "ge/metrics/jaw_indices.h"
 #include "ge/metrics/wrench_quality.h"
 #include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/sampling.h"
@@ -59,6 +60,7 @@ struct Evaluation {
   std::int64_t resumed_episodes{0};  // found in the store, not simulated again
   ApproachSummary approach;
   metrics::GripperMetrics metrics;
+  metrics::JawIndices jaw;                // the gripper's own: its jaws' stress and volume
   std::int64_t simulated_steps{0};        // of the episodes simulated in this call
   std::string object_geometry;            // how the part's collision geometry was built
   std::string map_geometry;               // how the scanned map became boxes; "" for none

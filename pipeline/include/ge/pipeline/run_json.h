@@ -31,4 +31,7 @@ nlohmann::ordered_json ApproachJson(const ApproachSummary& a);
 /// What a finished evaluation found beyond its stored rows (the store's run summary).
 nlohmann::ordered_json RunSummaryJson(const Evaluation& e);
 
+/// {stress_mpa, stress_at_mm (z in the jaw's frame), stress_index, volume_cm3, volume_index}.
+nlohmann::ordered_json JawJson(const metrics::JawIndices& jaw);
+
 }  // namespace ge::pipeline
