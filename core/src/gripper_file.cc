@@ -91,12 +91,12 @@ const ParamSpec<GripperDesign>& GripperSpec() {
            "be positive (m/s)"),
        NumberField(
            "friction", &P::friction, [](const P& g) { return g.friction >= 0; }, "be zero or more"),
-       StressField(
-           "stress_limit", &P::stress_limit, [](const P& g) { return g.stress_limit > 0; },
-           "be positive (MPa)"),
-       VolumeField(
-           "volume_limit", &P::volume_limit, [](const P& g) { return g.volume_limit > 0; },
-           "be positive (cm^3)")}};
+       UnitField(
+           FieldKind::kStress, "stress_limit", &P::stress_limit,
+           [](const P& g) { return g.stress_limit > 0; }, "be positive (MPa)"),
+       UnitField(
+           FieldKind::kVolume, "volume_limit", &P::volume_limit,
+           [](const P& g) { return g.volume_limit > 0; }, "be positive (cm^3)")}};
   return spec;
 }
 

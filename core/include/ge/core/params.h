@@ -119,15 +119,11 @@ ParamField<P> AngleField(const char* key, double P::*member, internal::Check<P> 
                          const char* must) {
   return internal::MakeField(key, FieldKind::kAngle, member, ok, must);
 }
+// A number written with the unit suffix of `kind` (kStress, kVolume: SuffixOf), SI in code.
 template <typename P>
-ParamField<P> StressField(const char* key, double P::*member, internal::Check<P> ok,
-                          const char* must) {
-  return internal::MakeField(key, FieldKind::kStress, member, ok, must);
-}
-template <typename P>
-ParamField<P> VolumeField(const char* key, double P::*member, internal::Check<P> ok,
-                          const char* must) {
-  return internal::MakeField(key, FieldKind::kVolume, member, ok, must);
+ParamField<P> UnitField(FieldKind kind, const char* key, double P::*member, internal::Check<P> ok,
+                        const char* must) {
+  return internal::MakeField(key, kind, member, ok, must);
 }
 template <typename P, typename Int>
 ParamField<P> IntegerField(const char* key, Int P::*member, internal::Check<P> ok,
