@@ -1,0 +1,33 @@
+#pragma once
+
+// Q: one figure of merit over chosen quality indices, for ranking and optimising designs.
+
+#include <optional>
+#include <vector>
+
+namespace ge::metrics {
+
+enum class Combination {
+  // prod x_i^(w_i / sum w): 0 when any index with weight is 0, so that a jaw that breaks
+  // (stress index 0) scores 0 however well it grips. The default.
+  kGeometricMean,
+  // sum w_i x_i / sum w: a poor index can be bought back by good ones.
+  kWeightedSum,
+};
+
+struct WeightedIndex {
+  std::optional<double> value;  // in [0, 1]; nullopt when undefined (S without targets)
+  double weight{1};             // >= 0
+};
+
+/// Q over `indices`, in [0, 1]. An index of weight 0 takes no part, defined or not; Q is
+/// nullopt when an index with weight is undefined. Demands weights >= 0 with a positive sum
+/// and every defined value in [0, 1].
+std::optional<double> CombinedQuality(const std::vector<WeightedIndex>& indices,
+                                      Combination how = Combination::kGeometricMean);
+
+/// An index that is not in [0, 1] by itself (W, W20: Ferrari-Canny epsilon) against the
+/// value that counts as full marks: min(1, x / full), nullopt stays nullopt. full > 0.
+std::optional<double> Normalized(const std::optional<double>& x, double full);
+
+}  // namespace ge::metrics
