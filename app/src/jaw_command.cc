@@ -28,8 +28,7 @@ void RunJaw(const JawOptions& options) {
   std::printf("-> %s: one jaw of %s, %zu triangles, %.1f x %.1f x %.1f mm, %.2f cm^3\n",
               options.stl.c_str(), g.name.c_str(), jaw.triangles.size(), size.x(), size.y(),
               size.z(), 1e6 * jaw.SignedVolume());
-  const metrics::JawIndices indices =
-      metrics::JawIndicesOf(jaw, g.max_force, g.tcp_offset, g.stress_limit, g.volume_limit);
+  const metrics::JawIndices indices = metrics::JawIndicesOf(g);
   std::printf(
       "stress at %g N on the TCP: %.2f MPa, %.1f mm behind the tip; index %.3f (limit %g MPa)\n",
       g.max_force, indices.stress.max / 1e6, -1e3 * indices.stress.at, indices.stress_index,

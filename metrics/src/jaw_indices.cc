@@ -96,13 +96,13 @@ double VolumeIndex(double volume, double limit) {
   return std::max(0.0, 1 - volume / limit);
 }
 
-JawIndices JawIndicesOf(const TriangleMesh& jaw_J, double force, double load, double stress_limit,
-                        double volume_limit) {
+JawIndices JawIndicesOf(const GripperDesign& g) {
+  const TriangleMesh jaw_J = JawMesh(g);
   JawIndices out;
-  out.stress = CantileverStress(jaw_J, force, load);
-  out.stress_index = StressIndex(out.stress.max, stress_limit);
+  out.stress = CantileverStress(jaw_J, g.max_force, g.tcp_offset);
+  out.stress_index = StressIndex(out.stress.max, g.stress_limit);
   out.volume = 2 * jaw_J.SignedVolume();
-  out.volume_index = VolumeIndex(out.volume, volume_limit);
+  out.volume_index = VolumeIndex(out.volume, g.volume_limit);
   return out;
 }
 

@@ -83,5 +83,21 @@ TEST(JawStressTest, IndicesFallFromOneToZeroAtTheirLimits) {
   EXPECT_DOUBLE_EQ(VolumeIndex(pair, 50e-6), 0);
 }
 
+// A gripper's indices: its jaw at its force on its TCP, against its limits.
+TEST(JawStressTest, AGrippersIndicesUseItsForceTcpAndLimits) {
+  GripperDesign g;
+  g.jaw = BoxJaw();
+  g.max_force = kForce;
+  g.tcp_offset = kTcp;
+  g.stress_limit = 25e6;
+  g.volume_limit = 200e-6;
+  const JawIndices indices = JawIndicesOf(g);
+  EXPECT_DOUBLE_EQ(indices.stress.max, CantileverStress(MakeJawMesh(g.jaw), kForce, kTcp).max);
+  EXPECT_DOUBLE_EQ(indices.stress_index, StressIndex(indices.stress.max, 25e6));
+  EXPECT_NEAR(indices.stress_index, 1 - 1.92e6 / 25e6, 1e-3);
+  EXPECT_NEAR(indices.volume, 100e-6, 1e-12);
+  EXPECT_NEAR(indices.volume_index, 0.5, 1e-9);
+}
+
 }  // namespace
 }  // namespace ge::metrics

@@ -10,7 +10,6 @@
 
 #include "episode_writer.h"
 #include "ge/core/error.h"
-#include "ge/core/gripper.h"
 #include "ge/core/process_pool.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/planning/approach_planner.h"
@@ -194,8 +193,7 @@ ApproachSummary SummarizeApproaches(const std::vector<TargetCost>& costs) {
 Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run) {
   Evaluation e;
-  e.jaw = metrics::JawIndicesOf(JawMesh(gripper), gripper.max_force, gripper.tcp_offset,
-                                gripper.stress_limit, gripper.volume_limit);
+  e.jaw = metrics::JawIndicesOf(gripper);
   std::optional<TaskSpec> picked;
   if (given.bin) {
     e.bin.emplace();

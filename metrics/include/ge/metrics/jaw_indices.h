@@ -3,6 +3,7 @@
 // The jaw's own quality indices, from its mesh alone: how hard the gripper's force bends it
 // (stress) and how much material a pair of them takes (volume). Each is in [0, 1], 1 best.
 
+#include "ge/core/gripper.h"
 #include "ge/core/mesh.h"
 
 namespace ge::metrics {
@@ -40,9 +41,8 @@ struct JawIndices {
   double volume_index{0};  // against the gripper's volume limit
 };
 
-/// The indices of a pair of jaws `jaw_J` closed with `force` (N) on a part `load` (m) behind
-/// their tips, against the limits.
-JawIndices JawIndicesOf(const TriangleMesh& jaw_J, double force, double load, double stress_limit,
-                        double volume_limit);
+/// The indices of the gripper's pair of jaws (JawMesh) closed with its whole force on a part
+/// at its TCP, against its limits.
+JawIndices JawIndicesOf(const GripperDesign& g);
 
 }  // namespace ge::metrics
