@@ -199,10 +199,6 @@ double MapReader::Length(const std::string& key, const std::optional<double>& fa
   return *name == key ? x : 1e-3 * x;
 }
 
-double MapReader::Angle(const std::string& key, const std::optional<double>& fallback_rad) {
-  return Suffixed(key, SuffixOf(FieldKind::kAngle), fallback_rad);
-}
-
 double MapReader::Suffixed(const std::string& key, const UnitSuffix& unit,
                            const std::optional<double>& fallback_si) {
   const std::string name = key + unit.suffix;

@@ -48,9 +48,7 @@ class MapReader {
   std::int64_t Integer(const std::string& key, const std::optional<std::int64_t>& fallback);
   /// A length given as `key` (metres) or `key_mm` (millimetres); returns metres.
   double Length(const std::string& key, const std::optional<double>& fallback_m);
-  /// An angle given as `key_deg`; returns radians.
-  double Angle(const std::string& key, const std::optional<double>& fallback_rad);
-  // A number given only as key + unit.suffix, in SI.
+  /// A number given only as key + unit.suffix (an angle as `key_deg`); returns it in SI.
   double Suffixed(const std::string& key, const UnitSuffix& unit,
                   const std::optional<double>& fallback_si);
   Eigen::Vector3d Vector(const std::string& key, const std::optional<Eigen::Vector3d>& fallback);

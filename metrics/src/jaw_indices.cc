@@ -37,6 +37,7 @@ Section Slice(const TriangleMesh& mesh, double z0) {
   for (const Eigen::Vector3i& t : mesh.triangles) {
     const Eigen::Vector3d* v[3] = {&mesh.vertices[t[0]], &mesh.vertices[t[1]],
                                    &mesh.vertices[t[2]]};
+    // Around a triangle the side of the plane changes an even number of times: 0 or 2.
     Eigen::Vector2d cut[2];
     int cuts = 0;
     for (int k = 0; k < 3; ++k) {
@@ -44,10 +45,9 @@ Section Slice(const TriangleMesh& mesh, double z0) {
       const Eigen::Vector3d& b = *v[(k + 1) % 3];
       if ((a.z() > z0) == (b.z() > z0)) continue;
       const double u = (z0 - a.z()) / (b.z() - a.z());
-      if (cuts < 2) cut[cuts] = (a + u * (b - a)).head<2>();
-      ++cuts;
+      cut[cuts++] = (a + u * (b - a)).head<2>();
     }
-    if (cuts != 2) continue;
+    if (cuts == 0) continue;
     // The boundary runs along z x n for an outward normal n.
     const Eigen::Vector3d n = (*v[1] - *v[0]).cross(*v[2] - *v[0]);
     const Eigen::Vector2d along(-n.y(), n.x());
