@@ -1,4 +1,4 @@
-add_library(ge_pipeline src/bin_pick.cc src/sampling.cc src/evaluation.cc src/episode_writer.cc src/run_json.cc
+add_library(ge_pipeline src/bin_pick.cc src/sampling.cc src/evaluation.cc src/run_json.cc
                         src/study.cc)
 add_library(ge::pipeline ALIAS ge_pipeline)
 target_include_directories(ge_pipeline PUBLIC include PRIVATE src)

@@ -62,10 +62,19 @@ TEST(EvaluateExample, PrintsTheTableAndClumsyLosesToFlat) {
   EXPECT_GT(by_gripper.at("a_standard")["stress_index"].get<double>(), 0.9);
   EXPECT_NEAR(by_gripper.at("a_standard")["jaw"]["volume_cm3"].get<double>(), 100, 1e-6);
   EXPECT_NEAR(by_gripper.at("c_flat")["jaw"]["volume_cm3"].get<double>(), 25, 1e-6);
+  // Robustness from 50 perturbed copies of the successes; Q by the default weights, 0 for the
+  // jaw that breaks.
+  for (const auto& [gripper, r] : by_gripper) {
+    const double robustness = r["robustness"].get<double>();
+    EXPECT_TRUE(robustness >= 0 && robustness <= 1) << gripper;
+  }
+  EXPECT_EQ(by_gripper.at("c_flat")["Q"], 0.0);
+  EXPECT_GT(by_gripper.at("a_standard")["Q"].get<double>(), 0.2);
   // runs.csv: the study's per-run layout, every count, the same metrics as metrics.csv.
   const std::string runs_csv = ReadFile(dir.Path("ex/runs.csv"));
   EXPECT_EQ(runs_csv.rfind("task,gripper,seed,S,C,W,W20,draws,", 0), 0u) << runs_csv;
-  EXPECT_NE(runs_csv.find(",stress_index,volume_index\n"), std::string::npos) << runs_csv;
+  EXPECT_NE(runs_csv.find(",stress_index,volume_index,robustness,alignment,Q\n"), std::string::npos)
+      << runs_csv;
   const auto runs = ReadCsv(dir.Path("ex/runs.csv"));
   ASSERT_EQ(runs.size(), 7u);
   for (const auto& [gripper, cells] : rows) {

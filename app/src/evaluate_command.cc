@@ -72,14 +72,17 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
                 map.source.c_str(), 1e3 * map.resolution, static_cast<long long>(map.VoxelCount()),
                 scored.front().evaluation.map_geometry.c_str());
   }
-  std::printf("%-20s %6s %6s %8s %8s %8s %8s %8s %8s %8s\n", "gripper", "S", "C", "W", "W20",
-              "targets", "success", "interf.", "failure", "unstable");
+  std::printf("%-20s %6s %6s %8s %8s %6s %6s %6s %8s %8s %8s %8s %8s\n", "gripper", "S", "C", "W",
+              "W20", "R", "A", "Q", "targets", "success", "interf.", "failure", "unstable");
   for (const Scored& s : scored) {
     const metrics::GripperMetrics& m = s.evaluation.metrics;
     const metrics::MetricCounts& c = m.counts;
-    std::printf("%-20s %6s %6s %8s %8s %8lld %8lld %8lld %8lld %8lld\n", s.row.gripper.c_str(),
-                Cell(m.success_ratio, "%.3f").c_str(), Cell(m.coverage, "%.3f").c_str(),
-                Cell(m.wrench, "%.4f").c_str(), Cell(m.wrench_top20, "%.4f").c_str(),
+    const metrics::RobustnessIndices& r = s.evaluation.robustness;
+    std::printf("%-20s %6s %6s %8s %8s %6s %6s %6s %8lld %8lld %8lld %8lld %8lld\n",
+                s.row.gripper.c_str(), Cell(m.success_ratio, "%.3f").c_str(),
+                Cell(m.coverage, "%.3f").c_str(), Cell(m.wrench, "%.4f").c_str(),
+                Cell(m.wrench_top20, "%.4f").c_str(), Cell(r.robustness, "%.3f").c_str(),
+                Cell(r.alignment, "%.3f").c_str(), Cell(s.evaluation.quality, "%.3f").c_str(),
                 static_cast<long long>(c.num_filtered_targets),
                 static_cast<long long>(c.num_success), static_cast<long long>(c.num_interference),
                 static_cast<long long>(c.num_failure), static_cast<long long>(c.num_unstable));
@@ -173,6 +176,7 @@ void RunEvaluate(const EvaluateOptions& options) {
   settings["threads"] = eval.threads;
   settings["approach"] = task.planning.enabled ? "planned" : "straight";
   settings["simulation"] = pipeline::SimulationJson(task.simulation, eval.wrench);
+  settings.update(pipeline::ScoringSettingsJson(task));
 
   FillBins(task, {seed}, eval.threads);
   std::unique_ptr<store::Store> db;

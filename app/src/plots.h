@@ -21,7 +21,7 @@ using RepeatPoint = metrics::SeedMetrics;
 /// undefined in every run; otherwise its n says in how many runs it was defined.
 struct GripperSummary {
   std::string gripper;
-  std::optional<metrics::Spread> S, C, W, W20;
+  std::optional<metrics::Spread> S, C, W, W20, Q;
   std::vector<RepeatPoint> repeats;  // by ascending seed
 };
 

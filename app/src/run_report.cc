@@ -27,6 +27,14 @@ RunRow MakeRunRow(const std::string& task, const std::string& gripper, std::uint
     row.stress_index = jaw->at("stress_index").get<double>();
     row.volume_index = jaw->at("volume_index").get<double>();
   }
+  const auto number = [](const nlohmann::ordered_json& x) {
+    return x.is_number() ? std::optional<double>(x.get<double>()) : std::nullopt;
+  };
+  if (const auto r = summary.find("robustness"); r != summary.end()) {
+    row.metrics.R = number(r->at("robustness"));
+    row.metrics.A = number(r->at("alignment"));
+  }
+  if (const auto q = summary.find("Q"); q != summary.end()) row.metrics.Q = number(*q);
   for (const auto& [name, value] : summary.at("counts").items()) {
     if (value.is_number_integer()) row.counts.emplace_back(name, value.get<std::int64_t>());
   }
@@ -55,13 +63,14 @@ std::string RunsCsv(const std::vector<RunRow>& rows, const std::vector<std::stri
   }
   std::string csv = "task,gripper,seed,S,C,W,W20";
   for (const std::string& name : names) csv += "," + name;
-  csv += ",stress_index,volume_index\n";
+  csv += ",stress_index,volume_index,robustness,alignment,Q\n";
   for (const RunRow& row : rows) {
     const metrics::SeedMetrics& m = row.metrics;
     csv += row.task + "," + row.gripper + "," + std::to_string(m.seed) + "," + CsvCell(m.S) + "," +
            CsvCell(m.C) + "," + CsvCell(m.W) + "," + CsvCell(m.W20);
     for (const std::string& name : names) csv += "," + std::to_string(CountOf(row, name));
-    csv += "," + CsvCell(row.stress_index) + "," + CsvCell(row.volume_index) + "\n";
+    csv += "," + CsvCell(row.stress_index) + "," + CsvCell(row.volume_index) + "," + CsvCell(m.R) +
+           "," + CsvCell(m.A) + "," + CsvCell(m.Q) + "\n";
   }
   return csv;
 }
@@ -78,6 +87,9 @@ nlohmann::ordered_json RunJson(const RunRow& row) {
           {"W20", JsonOrNull(row.metrics.W20)},
           {"stress_index", JsonOrNull(row.stress_index)},
           {"volume_index", JsonOrNull(row.volume_index)},
+          {"robustness", JsonOrNull(row.metrics.R)},
+          {"alignment", JsonOrNull(row.metrics.A)},
+          {"Q", JsonOrNull(row.metrics.Q)},
           {"counts", counts}};
 }
 

@@ -27,18 +27,19 @@ struct RunRow {
 /// The row of an evaluation, from its run summary (pipeline::RunSummaryJson). Its counts:
 /// the integers of the summary's "counts" in their order, then the episodes, the outcomes
 /// and every failure reason proper (0 when it did not occur); its indices the summary's
-/// "jaw" ones.
+/// "jaw" ones, its R, A and Q the summary's "robustness" and "Q" (none in a store older
+/// than them).
 RunRow MakeRunRow(const std::string& task, const std::string& gripper, std::uint64_t seed,
                   const metrics::GripperMetrics& metrics, std::int64_t episodes,
                   const nlohmann::ordered_json& summary);
 
 /// A header, then per row: task, gripper, seed, S, C, W, W20 (empty when undefined), the
 /// counts named in `columns` (every count when `columns` is empty), then the stress and
-/// volume indices (empty when unknown). "" for no rows.
+/// volume indices, robustness, alignment and Q (empty when unknown). "" for no rows.
 std::string RunsCsv(const std::vector<RunRow>& rows, const std::vector<std::string>& columns = {});
 
-/// {task, gripper, seed, S, C, W, W20, stress_index, volume_index (null when undefined),
-/// counts: {name: value}}.
+/// {task, gripper, seed, S, C, W, W20, stress_index, volume_index, robustness, alignment, Q
+/// (null when undefined), counts: {name: value}}.
 nlohmann::ordered_json RunJson(const RunRow& row);
 
 /// A metric as the reports write it: null when undefined.

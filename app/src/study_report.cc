@@ -117,7 +117,7 @@ GripperResult SummarizeGripper(const std::vector<const RunRow*>& rows) {
   GripperResult result;
   result.statistics = metrics::SummarizeSeeds(seeds);
   const metrics::SeedStatistics& s = result.statistics;
-  result.summary = {rows.front()->gripper, s.S, s.C, s.W, s.W20, std::move(repeats)};
+  result.summary = {rows.front()->gripper, s.S, s.C, s.W, s.W20, s.Q, std::move(repeats)};
   for (const auto& [name, value] : rows.front()->counts) result.count_names.push_back(name);
   result.stress_index = rows.front()->stress_index;
   result.volume_index = rows.front()->volume_index;
@@ -131,7 +131,8 @@ std::string Cells(const std::optional<metrics::Spread>& s) {
 std::string MetricsCsvHeader(const GripperResult& g) {
   std::string header = "task,gripper,seeds,S_mean,S_sd,C_mean,C_sd,W_mean,W_sd,W20_mean,W20_sd";
   for (const std::string& name : g.count_names) header += "," + name + "_mean," + name + "_sd";
-  return header + ",stress_index,volume_index\n";
+  return header + ",stress_index,volume_index,robustness_mean,robustness_sd,alignment_mean," +
+         "alignment_sd,Q_mean,Q_sd\n";
 }
 
 std::string MetricsCsvRow(const std::string& task, const GripperResult& g) {
@@ -141,7 +142,8 @@ std::string MetricsCsvRow(const std::string& task, const GripperResult& g) {
   for (const metrics::Spread& count : s.counts) {
     row += "," + CsvNumber(count.mean) + "," + CsvNumber(count.stddev);
   }
-  return row + "," + CsvCell(g.stress_index) + "," + CsvCell(g.volume_index) + "\n";
+  return row + "," + CsvCell(g.stress_index) + "," + CsvCell(g.volume_index) + "," + Cells(s.R) +
+         "," + Cells(s.A) + "," + Cells(s.Q) + "\n";
 }
 
 Json SpreadJson(const std::optional<metrics::Spread>& s) {
@@ -163,6 +165,9 @@ Json GripperJson(const GripperResult& g) {
           {"W20", SpreadJson(s.W20)},
           {"stress_index", JsonOrNull(g.stress_index)},
           {"volume_index", JsonOrNull(g.volume_index)},
+          {"robustness", SpreadJson(s.R)},
+          {"alignment", SpreadJson(s.A)},
+          {"Q", SpreadJson(s.Q)},
           {"counts", counts}};
 }
 
@@ -330,11 +335,13 @@ void PrintStudyTable(const StudyReport& report) {
   };
   for (const TaskSummary& task : report.tasks) {
     std::printf("%s (mean ± sd over seeds)\n", task.task.c_str());
-    std::printf("%-20s %5s %15s %15s %17s %17s\n", "gripper", "seeds", "S", "C", "W", "W20");
+    std::printf("%-20s %5s %15s %15s %17s %17s %15s\n", "gripper", "seeds", "S", "C", "W", "W20",
+                "Q");
     for (const GripperSummary& g : task.grippers) {
-      std::printf("%-20s %5zu %15s %15s %17s %17s\n", g.gripper.c_str(), g.repeats.size(),
+      std::printf("%-20s %5zu %15s %15s %17s %17s %15s\n", g.gripper.c_str(), g.repeats.size(),
                   cell(g.S, "%.3f ± %.3f").c_str(), cell(g.C, "%.3f ± %.3f").c_str(),
-                  cell(g.W, "%.4f ± %.4f").c_str(), cell(g.W20, "%.4f ± %.4f").c_str());
+                  cell(g.W, "%.4f ± %.4f").c_str(), cell(g.W20, "%.4f ± %.4f").c_str(),
+                  cell(g.Q, "%.3f ± %.3f").c_str());
     }
   }
   for (const BinPicks& b : report.bins) {

@@ -34,7 +34,7 @@ std::optional<metrics::Spread> SpreadOf(const std::vector<RepeatPoint>& runs,
 }
 
 GripperSummary Summarize(const std::string& name, std::vector<RepeatPoint> runs) {
-  GripperSummary summary{name, {}, {}, {}, {}, std::move(runs)};
+  GripperSummary summary{name, {}, {}, {}, {}, {}, std::move(runs)};
   summary.S = SpreadOf(summary.repeats, &RepeatPoint::S);
   summary.C = SpreadOf(summary.repeats, &RepeatPoint::C);
   summary.W = SpreadOf(summary.repeats, &RepeatPoint::W);
@@ -63,8 +63,14 @@ TaskSummary SevenGrippers(int seeds = 10) {
     std::vector<RepeatPoint> runs;
     for (int seed = 1; seed <= seeds; ++seed) {
       const auto jitter = [&](double phase) { return 1 + 0.06 * std::sin(1.3 * seed + g + phase); };
-      runs.push_back({static_cast<std::uint64_t>(seed), base.s * jitter(0), base.c * jitter(1),
-                      base.w * jitter(2), base.w20 * jitter(3)});
+      runs.push_back({static_cast<std::uint64_t>(seed),
+                      base.s * jitter(0),
+                      base.c * jitter(1),
+                      base.w * jitter(2),
+                      base.w20 * jitter(3),
+                      {},
+                      {},
+                      {}});
     }
     task.grippers.push_back(Summarize(base.name, std::move(runs)));
   }
@@ -166,7 +172,8 @@ TEST_F(PlotsTest, RepeatsChartDrawsEveryGrippersRunsInItsOwnColour) {
 TEST_F(PlotsTest, AGripperWithoutDefinedMetricsHasNoBarsAndNoDots) {
   const TaskSummary full = SevenGrippers();
   TaskSummary task = full;
-  task.grippers[3] = Summarize("d_no_targets", {{1, {}, {}, {}, {}}, {2, {}, {}, {}, {}}});
+  task.grippers[3] =
+      Summarize("d_no_targets", {{1, {}, {}, {}, {}, {}, {}, {}}, {2, {}, {}, {}, {}, {}, {}, {}}});
   const cv::Mat bars = Bars(task, "undefined_bars.png");
   ASSERT_FALSE(bars.empty());
   // The layout depends on the number of grippers only.

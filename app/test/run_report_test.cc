@@ -21,8 +21,11 @@ RunRow BeltRow(std::uint64_t seed, std::optional<double> s) {
       {FailureReason::kMissed, 2}, {FailureReason::kUnreachable, 1}, {FailureReason::kUnstable, 1}};
   nlohmann::ordered_json summary = {
       {"counts", {{"draws", 40}, {"sampler_exhausted", true}, {"filtered_targets", 7}}}};
-  if (seed == 3)
+  if (seed == 3) {
     summary["jaw"] = {{"stress_mpa", 2.4}, {"stress_index", 0.9}, {"volume_index", 0.5}};
+    summary["robustness"] = {{"copies", 10}, {"robustness", 0.75}, {"alignment", nullptr}};
+    summary["Q"] = 0.5;
+  }
   return MakeRunRow("belt", "a_standard", seed, m, 7, summary);
 }
 
@@ -49,15 +52,16 @@ TEST(RunReportTest, CsvHasEveryCountOrTheOnesNamed) {
   const std::vector<RunRow> rows = {BeltRow(3, 0.5), BeltRow(4, 0.1)};
   // 0.1 is written with 17 significant digits, so that it reads back as the same double.
   EXPECT_EQ(RunsCsv(rows), std::string("task,gripper,seed,S,C,W,W20,") + kAllCounts +
-                               ",stress_index,volume_index\n"
+                               ",stress_index,volume_index,robustness,alignment,Q\n"
                                "belt,a_standard,3,0.5,,0.25,0.5,40,7,7,2,1,2,3,1,2,0,0,0,0,0,1,"
-                               "0.90000000000000002,0.5\n"
+                               "0.90000000000000002,0.5,0.75,,0.5\n"
                                "belt,a_standard,4,0.10000000000000001,,0.25,0.5,40,7,7,2,1,2,3,1,2,"
-                               "0,0,0,0,0,1,,\n");
+                               "0,0,0,0,0,1,,,,,\n");
   EXPECT_EQ(RunsCsv(rows, {"success", "draws"}),
-            "task,gripper,seed,S,C,W,W20,success,draws,stress_index,volume_index\n"
-            "belt,a_standard,3,0.5,,0.25,0.5,2,40,0.90000000000000002,0.5\n"
-            "belt,a_standard,4,0.10000000000000001,,0.25,0.5,2,40,,\n");
+            "task,gripper,seed,S,C,W,W20,success,draws,stress_index,volume_index,robustness,"
+            "alignment,Q\n"
+            "belt,a_standard,3,0.5,,0.25,0.5,2,40,0.90000000000000002,0.5,0.75,,0.5\n"
+            "belt,a_standard,4,0.10000000000000001,,0.25,0.5,2,40,,,,,\n");
   EXPECT_EQ(RunsCsv({}), "");
 }
 
@@ -65,7 +69,8 @@ TEST(RunReportTest, JsonHasTheRowsFieldsWithNullForUndefined) {
   EXPECT_EQ(
       RunJson(BeltRow(4, std::nullopt)).dump(),
       "{\"task\":\"belt\",\"gripper\":\"a_standard\",\"seed\":4,\"S\":null,\"C\":null,"
-      "\"W\":0.25,\"W20\":0.5,\"stress_index\":null,\"volume_index\":null,\"counts\":{\"draws\":40,"
+      "\"W\":0.25,\"W20\":0.5,\"stress_index\":null,\"volume_index\":null,\"robustness\":null,"
+      "\"alignment\":null,\"Q\":null,\"counts\":{\"draws\":40,"
       "\"filtered_targets\":7,\"episodes\":7,"
       "\"success\":2,\"interference\":1,\"covered\":2,\"failure\":3,\"unstable\":1,\"missed\":2,"
       "\"dropped\":0,\"slipped\":0,\"low_wrench\":0,\"fixed_collision\":0,\"blocked\":0,"

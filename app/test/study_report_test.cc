@@ -61,7 +61,11 @@ void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, in
                                    {"filtered_targets", 4},
                                    {"sampler_exhausted", false}}}};
   if (bin) summary["bin"] = nlohmann::ordered_json::object();
-  if (gripper == "a") summary["jaw"] = {{"stress_index", 0.75}, {"volume_index", 0.25}};
+  if (gripper == "a") {
+    summary["jaw"] = {{"stress_index", 0.75}, {"volume_index", 0.25}};
+    summary["robustness"] = {{"robustness", 0.25 * static_cast<double>(seed)}, {"alignment", 0.5}};
+    summary["Q"] = 0.5 * static_cast<double>(seed);
+  }
   db->FinishRun(run, summary.dump());
 }
 
@@ -105,19 +109,23 @@ TEST(StudyReportTest, MetricsAreMeansAndSdsOverTheSeedsInTheStore) {
       "unstable_mean,unstable_sd,"
       "missed_mean,missed_sd,dropped_mean,dropped_sd,slipped_mean,slipped_sd,"
       "low_wrench_mean,low_wrench_sd,fixed_collision_mean,fixed_collision_sd,blocked_mean,"
-      "blocked_sd,unreachable_mean,unreachable_sd,stress_index,volume_index\n"
+      "blocked_sd,unreachable_mean,unreachable_sd,stress_index,volume_index,robustness_mean,"
+      "robustness_sd,alignment_mean,alignment_sd,Q_mean,Q_sd\n"
       "t,a,2,0.375,0.17677669529663689,0.5,0.35355339059327379,0.3125,0.088388347648318447,"
       "0.375,0.17677669529663689,11,1.4142135623730951,4,0,4,0,4,0,1.5,0.70710678118654757,"
       "0.5,0.70710678118654757,2,1.4142135623730951,2,1.4142135623730951,0,0,1,0,0.5,"
       "0.70710678118654757,0,0,"
-      "0.5,0.70710678118654757,0,0,0,0,0,0,0.75,0.25\n"
-      "t,b,1,0,0,0,0,,,,,8,0,2,0,4,0,4,0,0,0,0,0,0,0,4,0,0,0,4,0,0,0,0,0,0,0,0,0,0,0,0,0,,\n");
+      "0.5,0.70710678118654757,0,0,0,0,0,0,0.75,0.25,0.375,0.17677669529663689,0.5,0,0.75,"
+      "0.35355339059327379\n"
+      "t,b,1,0,0,0,0,,,,,8,0,2,0,4,0,4,0,0,0,0,0,0,0,4,0,0,0,4,0,0,0,0,0,0,0,0,0,0,0,0,0,,,,,,,,"
+      "\n");
   const std::string runs = ReadFile(dir.Path("out/runs.csv"));
   EXPECT_EQ(runs.substr(0, runs.find('\n')),
             "task,gripper,seed,S,C,W,W20,draws,filtered_samples,filtered_targets,episodes,"
             "success,interference,covered,failure,unstable,missed,dropped,slipped,low_wrench,"
-            "fixed_collision,blocked,unreachable,stress_index,volume_index");
-  EXPECT_THAT(runs, HasSubstr("\nt,b,1,0,0,,,8,2,4,4,0,0,0,4,0,4,0,0,0,0,0,0,,\n"));
+            "fixed_collision,blocked,unreachable,stress_index,volume_index,robustness,alignment,Q");
+  EXPECT_THAT(runs, HasSubstr("\nt,b,1,0,0,,,8,2,4,4,0,0,0,4,0,4,0,0,0,0,0,0,,,,,\n"));
+  EXPECT_THAT(runs, HasSubstr(",0.75,0.25,0.5,0.5,1\n"));  // a, seed 2
   ASSERT_EQ(report.tasks.size(), 1u);
   ASSERT_EQ(report.tasks[0].grippers.size(), 2u);
   EXPECT_EQ(report.tasks[0].grippers[0].repeats.size(), 2u);

@@ -40,4 +40,17 @@ std::string_view ToString(FailureReason reason) {
   return "?";
 }
 
+PoseRecord PoseRecord::Of(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  const Eigen::Vector3d& t = X.translation();
+  return {{t.x(), t.y(), t.z()}, {q.w(), q.x(), q.y(), q.z()}};
+}
+
+Eigen::Isometry3d PoseRecord::Isometry() const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+  return X;
+}
+
 }  // namespace ge

@@ -1,5 +1,7 @@
 #include "ge/core/random.h"
 
+#include <cmath>
+
 namespace ge {
 
 std::uint64_t SplitMix64(std::uint64_t* x) {
@@ -32,6 +34,12 @@ std::uint64_t Rng::Next() {
   s_[2] ^= t;
   s_[3] = RotateLeft(s_[3], 45);
   return result;
+}
+
+double Rng::Gaussian() {
+  const double u = 1 - Uniform();  // in (0, 1]: the log is finite
+  const double v = Uniform();
+  return std::sqrt(-2 * std::log(u)) * std::cos(2 * M_PI * v);
 }
 
 }  // namespace ge

@@ -9,6 +9,7 @@
 #include "ge/core/capture_settings.h"
 #include "ge/core/filter_params.h"
 #include "ge/core/planning_params.h"
+#include "ge/core/quality_params.h"
 #include "ge/core/sampling_params.h"
 #include "ge/core/sim_params.h"
 #include "ge/core/thresholds.h"
@@ -261,6 +262,55 @@ const ParamSpec<CaptureSettings>& CaptureSettings::Spec() {
        LengthField(
            "max_range", &P::max_range, [](const P& p) { return p.max_range != 0; },
            "be positive (m), or negative for no limit")}};
+  return spec;
+}
+
+namespace {
+
+// A weight of Q: zero or more, and not every one zero.
+template <double QualityParams::*member>
+ParamField<QualityParams> WeightField(const char* key) {
+  return NumberField(
+      key, member,
+      [](const QualityParams& p) {
+        const double sum = p.success + p.coverage + p.wrench + p.wrench_top20 + p.robustness +
+                           p.alignment + p.stress + p.volume;
+        return p.*member >= 0 && sum > 0;
+      },
+      "be zero or more, with some weight above zero");
+}
+
+}  // namespace
+
+const ParamSpec<QualityParams>& QualityParams::Spec() {
+  using P = QualityParams;
+  static const ParamSpec<P> spec{
+      "quality",
+      {ChoiceField("combine", &P::combine, {"geometric", "sum"}),
+       WeightField<&P::success>("success"), WeightField<&P::coverage>("coverage"),
+       WeightField<&P::wrench>("wrench"), WeightField<&P::wrench_top20>("wrench_top20"),
+       WeightField<&P::robustness>("robustness"), WeightField<&P::alignment>("alignment"),
+       WeightField<&P::stress>("stress"), WeightField<&P::volume>("volume"),
+       NumberField(
+           "wrench_full", &P::wrench_full, [](const P& p) { return p.wrench_full > 0; },
+           kPositive)}};
+  return spec;
+}
+
+const ParamSpec<RobustnessParams>& RobustnessParams::Spec() {
+  using P = RobustnessParams;
+  static const ParamSpec<P> spec{
+      "robustness",
+      {IntegerField(
+           "n", &P::n, [](const P& p) { return p.n >= 0 && p.n <= 1'000'000; },
+           "be between 0 and 1000000"),
+       LengthField(
+           "position_sigma", &P::position_sigma, [](const P& p) { return p.position_sigma >= 0; },
+           "be zero or more (m)"),
+       AngleField(
+           "angle_sigma", &P::angle_sigma,
+           [](const P& p) { return p.angle_sigma >= 0 && p.angle_sigma <= M_PI; },
+           "be between 0 and 180 degrees")}};
   return spec;
 }
 

@@ -208,6 +208,8 @@ TaskSpec LoadTaskFile(const std::string& path) {
   ReadParamsMap(in, "coverage_filter", FilterParams::CoverageSpec(), &task.coverage_filter);
   ReadParamsMap(in, "simulation", SimParams::Spec(), &task.simulation);
   ReadParamsMap(in, "planning", PlanningParams::Spec(), &task.planning);
+  ReadParamsMap(in, "robustness", RobustnessParams::Spec(), &task.robustness);
+  ReadParamsMap(in, "quality", QualityParams::Spec(), &task.quality);
   const std::int64_t seed = in.Integer("seed", 0);
   in.Require(seed >= 0, "seed", "be zero or more");
   task.seed = static_cast<std::uint64_t>(seed);

@@ -30,5 +30,19 @@ TEST(RngTest, UniformIsInRangeWithTheRightMean) {
   EXPECT_NEAR(sum / kN, 0.5, 0.005);
 }
 
+TEST(RngTest, GaussianHasZeroMeanAndUnitSpread) {
+  Rng rng(11, 0);
+  double sum = 0, sum2 = 0;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.Gaussian();
+    sum += x;
+    sum2 += x * x;
+  }
+  // Standard errors: 1/sqrt(n) = 0.003 for the mean, sqrt(2/n) = 0.0045 for the variance.
+  EXPECT_NEAR(sum / n, 0, 0.015);
+  EXPECT_NEAR(sum2 / n, 1, 0.02);
+}
+
 }  // namespace
 }  // namespace ge

@@ -49,7 +49,13 @@ PairSeparability Separate(const SeedStatistics& a, const SeedStatistics& b, cons
 }  // namespace
 
 SeedMetrics MetricsOfSeed(std::uint64_t seed, const GripperMetrics& metrics) {
-  return {seed, metrics.success_ratio, metrics.coverage, metrics.wrench, metrics.wrench_top20};
+  SeedMetrics m;
+  m.seed = seed;
+  m.S = metrics.success_ratio;
+  m.C = metrics.coverage;
+  m.W = metrics.wrench;
+  m.W20 = metrics.wrench_top20;
+  return m;
 }
 
 SeedStatistics SummarizeSeeds(const std::vector<SeedResult>& results) {
@@ -60,6 +66,9 @@ SeedStatistics SummarizeSeeds(const std::vector<SeedResult>& results) {
   stats.C = SpreadOfDefined(results, &SeedMetrics::C);
   stats.W = SpreadOfDefined(results, &SeedMetrics::W);
   stats.W20 = SpreadOfDefined(results, &SeedMetrics::W20);
+  stats.R = SpreadOfDefined(results, &SeedMetrics::R);
+  stats.A = SpreadOfDefined(results, &SeedMetrics::A);
+  stats.Q = SpreadOfDefined(results, &SeedMetrics::Q);
   const std::size_t counts = results.front().counts.size();
   for (const SeedResult& r : results) GE_DEMAND(r.counts.size() == counts);
   for (std::size_t i = 0; i < counts; ++i) {

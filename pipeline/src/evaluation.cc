@@ -11,7 +11,9 @@
 #include "episode_writer.h"
 #include "ge/core/error.h"
 #include "ge/core/process_pool.h"
+#include "ge/core/random.h"
 #include "ge/grasp/se3_filter.h"
+#include "ge/metrics/combined_quality.h"
 #include "ge/planning/approach_planner.h"
 #include "ge/sim/grasp_sim.h"
 #include "ge/store/store.h"
@@ -127,7 +129,10 @@ std::vector<TargetCost> RunTargets(const EpisodeRunner& runner,
                                    std::int64_t run,
                                    std::vector<std::optional<EpisodeRecord>>* episodes) {
   std::vector<TargetCost> costs(targets.size());
-  internal::EpisodeWriter writer(store, run);
+  internal::EpisodeWriter<EpisodeRecord> writer(
+      store ? [store,
+               run](const std::vector<EpisodeRecord>& batch) { store->AppendEpisodes(run, batch); }
+            : internal::EpisodeWriter<EpisodeRecord>::Commit());
   std::unique_ptr<sim::SimWorkspace> workspace;
   const std::function<TargetResult(std::int64_t)> compute = [&](std::int64_t i) {
     TargetResult r;
@@ -152,6 +157,95 @@ std::vector<TargetCost> RunTargets(const EpisodeRunner& runner,
             [&] { return (options.stop && *options.stop) || writer.failed(); });
   writer.Finish();
   return costs;
+}
+
+// The pose error of perturbed copy `copy`, in the gripper frame: Gaussian on each axis and on
+// each axis-angle component, from the seed and the copy number alone.
+Eigen::Isometry3d Perturbation(std::uint64_t seed, std::int64_t copy, const RobustnessParams& p) {
+  // Its own seed, so that no copy shares a stream with a sampler draw.
+  Rng rng(seed ^ 0x726f627573746e65ULL, static_cast<std::uint64_t>(copy));
+  Eigen::Vector3d t, w;
+  for (int i = 0; i < 3; ++i) t[i] = p.position_sigma * rng.Gaussian();
+  for (int i = 0; i < 3; ++i) w[i] = p.angle_sigma * rng.Gaussian();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (w.norm() > 0) X.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  X.translation() = t;
+  return X;
+}
+
+// A copy's result from a worker.
+struct CopyResult {
+  std::int64_t steps{0};
+  EpisodeRecord episode;
+};
+
+// Simulates the perturbed copies of the successes (`bases`, in target order) that `copies`
+// lacks, each committed as it ends: copy k moves the grasp of bases[k mod size] by its
+// Perturbation, and its whole approach with it. Returns the steps simulated.
+std::int64_t RunCopies(const EpisodeRunner& runner, const std::vector<GraspRecord>& bases,
+                       const EvaluationOptions& options, store::Store* store, std::int64_t run,
+                       std::vector<std::optional<EpisodeRecord>>* copies) {
+  const RobustnessParams& noise = runner.task.robustness;
+  std::int64_t steps = 0;
+  internal::EpisodeWriter<store::PerturbedEpisode> writer(
+      store ? [store, run](const std::vector<store::PerturbedEpisode>&
+                               batch) { store->AppendPerturbed(run, batch); }
+            : internal::EpisodeWriter<store::PerturbedEpisode>::Commit());
+  std::unique_ptr<sim::SimWorkspace> workspace;
+  const std::function<CopyResult(std::int64_t)> compute = [&](std::int64_t k) {
+    CopyResult r;
+    const GraspRecord& base = bases[static_cast<std::size_t>(k) % bases.size()];
+    const Eigen::Isometry3d error = Perturbation(options.seed, k, noise);
+    planning::PlanResult plan = runner.Plan(base);
+    for (Eigen::Isometry3d& X_WG : plan.path) X_WG = X_WG * error;
+    GraspRecord moved = base;
+    moved.X_OG = base.X_OG * error;
+    TargetCost cost;
+    // The base was reached once; its plan is the same again (it depends on the seed only).
+    r.episode = Reachable(plan.status) ? runner.Simulate(moved, plan, &workspace, &cost)
+                                       : runner.Unreachable(moved);
+    r.steps = cost.steps;
+    return r;
+  };
+  const std::function<void(std::int64_t, const CopyResult&)> consume = [&](std::int64_t k,
+                                                                           const CopyResult& r) {
+    steps += r.steps;
+    (*copies)[k] = r.episode;
+    writer.Add({k, r.episode});
+    if (options.progress) ++options.progress->episodes_done;
+  };
+  std::vector<std::int64_t> missing;
+  for (std::size_t k = 0; k < copies->size(); ++k) {
+    if (!(*copies)[k]) missing.push_back(static_cast<std::int64_t>(k));
+  }
+  ForkedFor<CopyResult>(
+      0, static_cast<std::int64_t>(missing.size()), options.threads,
+      [&](std::int64_t i) { return compute(missing[i]); },
+      [&](std::int64_t i, const CopyResult& r) { consume(missing[i], r); },
+      [&] { return (options.stop && *options.stop) || writer.failed(); });
+  writer.Finish();
+  return steps;
+}
+
+// The run's stored copies at their numbers, checked against the successes they perturb.
+std::vector<std::optional<EpisodeRecord>> StoredCopies(const store::Store& store, std::int64_t run,
+                                                       std::int64_t n,
+                                                       const std::vector<GraspRecord>& bases) {
+  std::vector<std::optional<EpisodeRecord>> copies(static_cast<std::size_t>(n));
+  for (const store::PerturbedEpisode& c : store.ReadPerturbed(run)) {
+    const bool fits = c.copy < n && c.episode.grasp_id ==
+                                        bases[static_cast<std::size_t>(c.copy) % bases.size()].id;
+    if (!fits) {
+      ThrowInputError({store.path()}, "run " + std::to_string(run) +
+                                          " of the store has perturbed copy " +
+                                          std::to_string(c.copy) + " of grasp " +
+                                          std::to_string(c.episode.grasp_id) +
+                                          ", which this evaluation does not make: the store "
+                                          "was written with other settings or by another build");
+    }
+    copies[static_cast<std::size_t>(c.copy)] = c.episode;
+  }
+  return copies;
 }
 
 // The held targets (success or interference) left by the coverage filter: C's numerator.
@@ -188,6 +282,51 @@ ApproachSummary SummarizeApproaches(const std::vector<TargetCost>& costs) {
   return a;
 }
 
+// The successes' perturbed copies, resumed from the store where it holds them, and the
+// robustness and alignment indices over them. Returns the steps simulated; *complete is
+// false when a stop left some copy undone.
+std::int64_t PerturbSuccesses(const EpisodeRunner& runner, const std::vector<GraspRecord>& targets,
+                              const std::vector<std::optional<EpisodeRecord>>& episodes,
+                              const EvaluationOptions& options, store::Store* store,
+                              std::int64_t run, Evaluation* e) {
+  std::vector<GraspRecord> bases;
+  std::vector<EpisodeRecord> base_episodes;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    if (episodes[i]->outcome != Outcome::kSuccess) continue;
+    bases.push_back(targets[i]);
+    base_episodes.push_back(*episodes[i]);
+  }
+  const std::int64_t n = bases.empty() ? 0 : runner.task.robustness.n;
+  std::vector<std::optional<EpisodeRecord>> copies =
+      store ? StoredCopies(*store, run, n, bases)
+            : std::vector<std::optional<EpisodeRecord>>(static_cast<std::size_t>(n));
+  if (options.progress) options.progress->episodes_total += n;
+  for (const auto& copy : copies) {
+    if (copy && options.progress) ++options.progress->episodes_done;
+  }
+  const std::int64_t steps = n > 0 ? RunCopies(runner, bases, options, store, run, &copies) : 0;
+  std::vector<EpisodeRecord> done, done_bases;
+  for (std::size_t k = 0; k < copies.size(); ++k) {
+    if (!copies[k]) {
+      e->complete = false;
+      continue;
+    }
+    done.push_back(*copies[k]);
+    done_bases.push_back(base_episodes[k % base_episodes.size()]);
+  }
+  e->robustness = metrics::ComputeRobustness(done_bases, done, runner.task.robustness);
+  return steps;
+}
+
+// Q over the evaluation's indices, by the task's weights.
+std::optional<double> QualityOf(const Evaluation& e, const QualityParams& weights) {
+  const metrics::GripperMetrics& m = e.metrics;
+  return metrics::Quality(
+      {m.success_ratio, m.coverage, m.wrench, m.wrench_top20, e.robustness.robustness,
+       e.robustness.alignment, e.jaw.stress_index, e.jaw.volume_index},
+      weights);
+}
+
 }  // namespace
 
 Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
@@ -201,6 +340,7 @@ Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
     // A part the approach cannot see is no target: its run holds no grasps.
     if (!e.bin->seen) {
       e.metrics = metrics::ComputeGripperMetrics({}, 0, 0, 0);
+      e.quality = QualityOf(e, given.quality);
       return e;
     }
   }
@@ -254,6 +394,12 @@ Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
   e.metrics = metrics::ComputeGripperMetrics(
       e.episodes, n, static_cast<std::int64_t>(e.databases.filtered_samples.size()),
       static_cast<std::int64_t>(e.covered.size()));
+  if (e.complete) {
+    const internal::Stopwatch perturbing;
+    e.simulated_steps += PerturbSuccesses(runner, targets, episodes, options, store, run, &e);
+    e.seconds["robustness"] = perturbing.Seconds();
+  }
+  e.quality = QualityOf(e, task.quality);
   return e;
 }
 

@@ -93,6 +93,27 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
                "distance)"}};
 }
 
+nlohmann::ordered_json ScoringSettingsJson(const TaskSpec& task) {
+  const RobustnessParams& r = task.robustness;
+  const QualityParams& q = task.quality;
+  return {{"robustness",
+           {{"n", r.n},
+            {"position_sigma_m", r.position_sigma},
+            {"angle_sigma_deg", r.angle_sigma * 180 / M_PI}}},
+          {"quality",
+           {{"combine", q.combine},
+            {"weights",
+             {{"success", q.success},
+              {"coverage", q.coverage},
+              {"wrench", q.wrench},
+              {"wrench_top20", q.wrench_top20},
+              {"robustness", q.robustness},
+              {"alignment", q.alignment},
+              {"stress", q.stress},
+              {"volume", q.volume}}},
+            {"wrench_full", q.wrench_full}}}};
+}
+
 nlohmann::ordered_json ApproachJson(const ApproachSummary& a) {
   return {{"straight", a.straight},
           {"planned", a.planned},
@@ -107,6 +128,17 @@ nlohmann::ordered_json JawJson(const metrics::JawIndices& jaw) {
           {"stress_index", jaw.stress_index},
           {"volume_cm3", jaw.volume * 1e6},
           {"volume_index", jaw.volume_index}};
+}
+
+nlohmann::ordered_json RobustnessJson(const metrics::RobustnessIndices& r) {
+  const auto or_null = [](const std::optional<double>& x) {
+    return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json();
+  };
+  return {{"copies", r.copies},
+          {"success", r.success},
+          {"unstable", r.unstable},
+          {"robustness", or_null(r.robustness)},
+          {"alignment", or_null(r.alignment)}};
 }
 
 nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
@@ -124,6 +156,8 @@ nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
                                     {"simulated_steps", e.simulated_steps},
                                     {"timings_s", e.seconds}};
   if (e.bin) summary["bin"] = BinPickJson(*e.bin);
+  summary["robustness"] = RobustnessJson(e.robustness);
+  summary["Q"] = e.quality ? nlohmann::ordered_json(*e.quality) : nlohmann::ordered_json();
   return summary;
 }
 

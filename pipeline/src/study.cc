@@ -103,6 +103,7 @@ store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int t
                                      {"threads", threads}};
   settings.update(GraspSettingsJson(task));
   settings["simulation"] = SimulationJson(task.simulation, EvaluationOptions().wrench);
+  settings.update(ScoringSettingsJson(task));
   settings["map"] = MapJson(task.environment.map);
   std::string name = task.name;
   if (task.bin && BinTargets(task) > 1) {

@@ -255,6 +255,7 @@ EpisodeOutcome Finish(Episode* e) {
   rec.slip = out.figures.slip;
   out.contacts = std::move(e->contacts);
   out.X_WO_end = e->world.X_WP() * e->m.object.X_OP.inverse();
+  rec.X_GO_end = PoseRecord::Of(e->X_WGt.inverse() * out.X_WO_end);
   out.note = e->monitor.note();
   out.simulated_time = e->steps * e->p.time_step;
   out.steps = e->steps;

@@ -22,7 +22,9 @@ namespace {
 // of its tables.
 constexpr int kApplicationId = 0x47457661;
 // Bump on any schema change: files of another version are rejected, not misread.
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
+// Version 3 lacks the episodes' end poses and the perturbed copies: a writer adds them.
+constexpr int kUpgradableVersion = 3;
 // A writer holds the lock for one stage (tens of ms). Dozens of parallel evaluations on one
 // file can queue for seconds, and failing a study over contention is worse than waiting.
 constexpr int kBusyTimeoutMs = 60'000;
@@ -34,6 +36,13 @@ constexpr char kGraspValueColumns[] =
     "p1_x, p1_y, p1_z, n1_x, n1_y, n1_z, p2_x, p2_y, p2_z, n2_x, n2_y, n2_z, width, "
     "t_x, t_y, t_z, q_w, q_x, q_y, q_z";
 constexpr int kNumGraspValues = 20;
+
+// An episode's columns after its key, in the order BindEpisode() binds them. The end pose
+// is NULL for a target that was never simulated.
+constexpr char kEpisodeColumns[] =
+    "outcome, reason, epsilon, interference, slip, end_t_x, end_t_y, end_t_z, end_q_w, "
+    "end_q_x, end_q_y, end_q_z";
+constexpr int kNumEpisodeColumns = 12;
 using GraspValues = std::array<double, kNumGraspValues>;
 
 GraspValues ToValues(const GraspRecord& g) {
@@ -91,6 +100,31 @@ std::string Placeholders(int n) {
   return out;
 }
 
+// The end pose of an episode, added to version 3's episodes by its upgrade.
+constexpr char kEndPoseColumns[] =
+    "end_t_x REAL, end_t_y REAL, end_t_z REAL, end_q_w REAL, end_q_x REAL, end_q_y REAL, "
+    "end_q_z REAL";
+
+// The perturbed copies of a run's successes (the robustness and alignment indices): copy k
+// re-simulates success grasp_id with its pose moved. Written after the run's episodes.
+constexpr char kPerturbedTable[] = R"(CREATE TABLE perturbed (
+  run_id INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  copy INTEGER NOT NULL CHECK (copy >= 0),
+  grasp_id INTEGER NOT NULL,
+  outcome TEXT NOT NULL CHECK (outcome IN ($OUTCOMES)),
+  reason TEXT NOT NULL CHECK (reason IN ($REASONS)),
+  epsilon REAL,
+  interference REAL,
+  slip REAL,
+  $END_POSE_COLUMNS,
+  PRIMARY KEY (run_id, copy)
+) WITHOUT ROWID;
+CREATE TRIGGER perturbed_need_running_run BEFORE INSERT ON perturbed
+WHEN (SELECT status FROM runs WHERE id = NEW.run_id) IS NOT 'running'
+BEGIN
+  SELECT RAISE(ABORT, 'the run is missing or not running');
+END;)";
+
 // The schema, with each $LIST replaced by the names the code uses, so the CHECKs and the
 // enums cannot drift apart.
 constexpr char kSchemaTemplate[] = R"(
@@ -143,6 +177,7 @@ CREATE TABLE episodes (
   epsilon REAL,
   interference REAL,
   slip REAL,
+  $END_POSE_COLUMNS,
   PRIMARY KEY (run_id, grasp_id)
 ) WITHOUT ROWID;
 CREATE TRIGGER episodes_need_open_episodes BEFORE INSERT ON episodes
@@ -151,6 +186,7 @@ WHEN (SELECT status FROM runs WHERE id = NEW.run_id) IS NOT 'running'
 BEGIN
   SELECT RAISE(ABORT, 'the run is missing, not running, or its episodes are complete');
 END;
+$PERTURBED_TABLE
 CREATE TABLE meta (
   key TEXT PRIMARY KEY,
   value TEXT NOT NULL
@@ -159,10 +195,13 @@ PRAGMA application_id = $APPLICATION_ID;
 PRAGMA user_version = $SCHEMA_VERSION;
 )";
 
-std::string SchemaSql() {
+// `sql` with each $TOKEN of the schema replaced.
+std::string Substituted(std::string sql) {
   std::vector<std::string_view> stages(kGraspDatabases.begin(), kGraspDatabases.end());
   stages.push_back(kEpisodesStage);
   const std::pair<std::string_view, std::string> substitutions[] = {
+      {"$PERTURBED_TABLE", kPerturbedTable},
+      {"$END_POSE_COLUMNS", kEndPoseColumns},
       {"$RUN_KINDS", SqlList(kRunKinds)},
       {"$STAGES", SqlList(stages)},
       {"$EPISODES_STAGE", std::string(kEpisodesStage)},
@@ -172,7 +211,6 @@ std::string SchemaSql() {
       {"$NOW", kNow},
       {"$APPLICATION_ID", std::to_string(kApplicationId)},
       {"$SCHEMA_VERSION", std::to_string(kSchemaVersion)}};
-  std::string sql = kSchemaTemplate;
   for (const auto& [token, value] : substitutions) {
     for (std::size_t at = sql.find(token); at != std::string::npos;
          at = sql.find(token, at + value.size())) {
@@ -180,6 +218,19 @@ std::string SchemaSql() {
     }
   }
   return sql;
+}
+
+std::string SchemaSql() { return Substituted(kSchemaTemplate); }
+
+// Version 3 to 4: the end pose columns and the perturbed table, nothing else moves.
+std::string UpgradeSql() {
+  std::string sql;
+  for (const char* column :
+       {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y", "end_q_z"}) {
+    sql += std::string("ALTER TABLE episodes ADD COLUMN ") + column + " REAL;\n";
+  }
+  return sql + Substituted(kPerturbedTable) +
+         "\nPRAGMA user_version = " + std::to_string(kSchemaVersion) + ";";
 }
 
 std::string Hex(int value) {
@@ -288,6 +339,10 @@ class Store::Impl {
     Check(sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT), doing);
   }
 
+  // Binds e's kEpisodeColumns from parameter `first` on.
+  void BindEpisode(sqlite3_stmt* s, int first, const EpisodeRecord& e,
+                   std::string_view doing) const;
+
   // Writes one stage row and, through `write_rows`, its rows in one transaction.
   void WriteStage(std::int64_t run, std::string_view name, std::size_t count, double seconds,
                   const std::function<void(const std::string& doing)>& write_rows);
@@ -297,14 +352,14 @@ class Store::Impl {
   // Declared after db_ so that they are finalized before it closes.
   StatementPtr insert_run_, finish_run_, select_status_, select_runs_, insert_stage_,
       select_stages_, insert_grasp_, select_grasps_, insert_episode_, select_episodes_,
-      count_episodes_, set_meta_, select_meta_;
+      count_episodes_, insert_perturbed_, select_perturbed_, set_meta_, select_meta_;
 
   // Runs `sql` once with `values` bound to ?1, ?2, …; returns the number of changed rows.
   int Run(const std::string& sql, const std::vector<std::int64_t>& values,
           std::string_view doing) const;
 
  private:
-  enum class Layout { kEmpty, kStore };
+  enum class Layout { kEmpty, kUpgradable, kStore };
   Layout Inspect() const;
   StatementPtr Prepare(const std::string& sql) const;
 };
@@ -335,6 +390,7 @@ Store::Impl::Layout Store::Impl::Inspect() const {
     ThrowInputError({path_}, "not a gripper-eval store: application_id " + Hex(application_id) +
                                  ", expected " + Hex(kApplicationId));
   }
+  if (version == kUpgradableVersion) return Layout::kUpgradable;
   if (version != kSchemaVersion) {
     ThrowInputError({path_}, "store schema version " + std::to_string(version) +
                                  ", but this build reads version " +
@@ -359,6 +415,12 @@ void Store::Impl::Initialize(bool read_only) {
   if (layout != Layout::kEmpty) CheckIntact();
   if (read_only) {
     if (layout == Layout::kEmpty) ThrowInputError({path_}, "empty file: not a gripper-eval store");
+    if (layout == Layout::kUpgradable) {
+      ThrowInputError({path_}, "store schema version " + std::to_string(kUpgradableVersion) +
+                                   ": a command that writes to it (resuming its study) upgrades "
+                                   "it to version " +
+                                   std::to_string(kSchemaVersion) + " first");
+    }
     Exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
     PrepareStatements();
     return;
@@ -390,6 +452,12 @@ void Store::Impl::Initialize(bool read_only) {
     // Another process may have created it since the check above.
     if (Inspect() == Layout::kEmpty) Exec(SchemaSql(), doing);
     Exec("COMMIT", doing);
+  } else if (layout == Layout::kUpgradable) {
+    const char* doing = "upgrading the schema";
+    Exec("BEGIN IMMEDIATE", doing);
+    const RollbackGuard guard(db_.get());
+    if (Inspect() == Layout::kUpgradable) Exec(UpgradeSql(), doing);
+    Exec("COMMIT", doing);
   }
   PrepareStatements();
 }
@@ -420,12 +488,16 @@ void Store::Impl::PrepareStatements() {
               ") VALUES (" + Placeholders(3 + kNumGraspValues) + ")");
   select_grasps_ = Prepare(std::string("SELECT grasp_id, ") + kGraspValueColumns +
                            " FROM grasps WHERE run_id = ? AND database = ? ORDER BY grasp_id");
-  insert_episode_ = Prepare(
-      "INSERT INTO episodes (run_id, grasp_id, outcome, reason, epsilon, interference, slip) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?)");
-  select_episodes_ = Prepare(
-      "SELECT grasp_id, outcome, reason, epsilon, interference, slip FROM episodes "
-      "WHERE run_id = ? ORDER BY grasp_id");
+  insert_episode_ =
+      Prepare(std::string("INSERT INTO episodes (run_id, grasp_id, ") + kEpisodeColumns +
+              ") VALUES (" + Placeholders(2 + kNumEpisodeColumns) + ")");
+  select_episodes_ = Prepare(std::string("SELECT grasp_id, ") + kEpisodeColumns +
+                             " FROM episodes WHERE run_id = ? ORDER BY grasp_id");
+  insert_perturbed_ =
+      Prepare(std::string("INSERT INTO perturbed (run_id, copy, grasp_id, ") + kEpisodeColumns +
+              ") VALUES (" + Placeholders(3 + kNumEpisodeColumns) + ")");
+  select_perturbed_ = Prepare(std::string("SELECT copy, grasp_id, ") + kEpisodeColumns +
+                              " FROM perturbed WHERE run_id = ? ORDER BY copy");
   count_episodes_ = Prepare("SELECT count(*) FROM episodes WHERE run_id = ?");
   set_meta_ = Prepare("INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)");
   select_meta_ = Prepare("SELECT value FROM meta WHERE key = ?");
@@ -592,11 +664,26 @@ void Store::AppendEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& e
     impl_->Bind(s.get(), 1, run, doing);
     for (const EpisodeRecord& e : episodes) {
       impl_->Bind(s.get(), 2, e.grasp_id, doing);
-      impl_->Bind(s.get(), 3, ToString(e.outcome), doing);
-      impl_->Bind(s.get(), 4, ToString(e.reason), doing);
-      impl_->Bind(s.get(), 5, e.epsilon, doing);
-      impl_->Bind(s.get(), 6, e.interference, doing);
-      impl_->Bind(s.get(), 7, e.slip, doing);
+      impl_->BindEpisode(s.get(), 3, e, doing);
+      impl_->Step(s.get(), doing);
+      sqlite3_reset(s.get());
+    }
+  }
+  impl_->Exec("COMMIT", doing);
+}
+
+void Store::AppendPerturbed(std::int64_t run, const std::vector<PerturbedEpisode>& copies) {
+  const std::string doing = "appending " + std::to_string(copies.size()) +
+                            " perturbed episodes to run " + std::to_string(run);
+  impl_->Exec("BEGIN IMMEDIATE", doing);  // see Initialize()
+  const RollbackGuard guard(impl_->db_.get());
+  {
+    const Use s(impl_->insert_perturbed_);
+    impl_->Bind(s.get(), 1, run, doing);
+    for (const PerturbedEpisode& c : copies) {
+      impl_->Bind(s.get(), 2, c.copy, doing);
+      impl_->Bind(s.get(), 3, c.episode.grasp_id, doing);
+      impl_->BindEpisode(s.get(), 4, c.episode, doing);
       impl_->Step(s.get(), doing);
       sqlite3_reset(s.get());
     }
@@ -654,7 +741,42 @@ Enum Parse(const std::array<Enum, N>& values, std::string_view text, const std::
   throw InputError(where + ": unknown value '" + std::string(text) + "'");
 }
 
+// The episode whose grasp id is column `first` and kEpisodeColumns follow it.
+EpisodeRecord ReadEpisode(sqlite3_stmt* s, int first, const std::string& where) {
+  EpisodeRecord e;
+  e.grasp_id = sqlite3_column_int64(s, first);
+  e.outcome = Parse(kAllOutcomes, ColumnText(s, first + 1), where);
+  e.reason = Parse(kAllFailureReasons, ColumnText(s, first + 2), where);
+  e.epsilon = ColumnFigure(s, first + 3);
+  e.interference = ColumnFigure(s, first + 4);
+  e.slip = ColumnFigure(s, first + 5);
+  if (sqlite3_column_type(s, first + 6) != SQLITE_NULL) {
+    PoseRecord pose;
+    for (int i = 0; i < 3; ++i) pose.t[i] = sqlite3_column_double(s, first + 6 + i);
+    for (int i = 0; i < 4; ++i) pose.q[i] = sqlite3_column_double(s, first + 9 + i);
+    e.X_GO_end = pose;
+  }
+  return e;
+}
+
 }  // namespace
+
+void Store::Impl::BindEpisode(sqlite3_stmt* s, int first, const EpisodeRecord& e,
+                              std::string_view doing) const {
+  Bind(s, first, ToString(e.outcome), doing);
+  Bind(s, first + 1, ToString(e.reason), doing);
+  Bind(s, first + 2, e.epsilon, doing);
+  Bind(s, first + 3, e.interference, doing);
+  Bind(s, first + 4, e.slip, doing);
+  for (int i = 0; i < 7; ++i) {
+    const int at = first + 5 + i;
+    if (!e.X_GO_end) {
+      Check(sqlite3_bind_null(s, at), doing);
+    } else {
+      Bind(s, at, i < 3 ? e.X_GO_end->t[i] : e.X_GO_end->q[i - 3], doing);
+    }
+  }
+}
 
 std::vector<EpisodeRecord> Store::ReadEpisodes(std::int64_t run) const {
   const std::string doing = "reading the episodes of run " + std::to_string(run);
@@ -662,17 +784,20 @@ std::vector<EpisodeRecord> Store::ReadEpisodes(std::int64_t run) const {
   impl_->Bind(s.get(), 1, run, doing);
   std::vector<EpisodeRecord> episodes;
   const std::string where = impl_->path_ + ": " + doing;
-  while (impl_->Step(s.get(), doing)) {
-    EpisodeRecord e;
-    e.grasp_id = sqlite3_column_int64(s.get(), 0);
-    e.outcome = Parse(kAllOutcomes, ColumnText(s.get(), 1), where);
-    e.reason = Parse(kAllFailureReasons, ColumnText(s.get(), 2), where);
-    e.epsilon = ColumnFigure(s.get(), 3);
-    e.interference = ColumnFigure(s.get(), 4);
-    e.slip = ColumnFigure(s.get(), 5);
-    episodes.push_back(e);
-  }
+  while (impl_->Step(s.get(), doing)) episodes.push_back(ReadEpisode(s.get(), 0, where));
   return episodes;
+}
+
+std::vector<PerturbedEpisode> Store::ReadPerturbed(std::int64_t run) const {
+  const std::string doing = "reading the perturbed episodes of run " + std::to_string(run);
+  const Use s(impl_->select_perturbed_);
+  impl_->Bind(s.get(), 1, run, doing);
+  std::vector<PerturbedEpisode> copies;
+  const std::string where = impl_->path_ + ": " + doing;
+  while (impl_->Step(s.get(), doing)) {
+    copies.push_back({sqlite3_column_int64(s.get(), 0), ReadEpisode(s.get(), 1, where)});
+  }
+  return copies;
 }
 
 std::vector<StageInfo> Store::Stages(std::int64_t run) const {
@@ -761,11 +886,14 @@ std::int64_t Store::CopyRun(const std::string& source_path, std::int64_t source_
                    kGraspValueColumns + ") SELECT ?2, database, grasp_id, " + kGraspValueColumns +
                    " FROM source.grasps WHERE run_id = ?1",
                {source_run, run}, doing);
-    impl_->Run(
-        "INSERT INTO episodes (run_id, grasp_id, outcome, reason, epsilon, interference, "
-        "slip) SELECT ?2, grasp_id, outcome, reason, epsilon, interference, slip FROM "
-        "source.episodes WHERE run_id = ?1",
-        {source_run, run}, doing);
+    impl_->Run(std::string("INSERT INTO episodes (run_id, grasp_id, ") + kEpisodeColumns +
+                   ") SELECT ?2, grasp_id, " + kEpisodeColumns +
+                   " FROM source.episodes WHERE run_id = ?1",
+               {source_run, run}, doing);
+    impl_->Run(std::string("INSERT INTO perturbed (run_id, copy, grasp_id, ") + kEpisodeColumns +
+                   ") SELECT ?2, copy, grasp_id, " + kEpisodeColumns +
+                   " FROM source.perturbed WHERE run_id = ?1",
+               {source_run, run}, doing);
     impl_->Run(stage_copy + "= " + episodes_stage, {source_run, run}, doing);
     impl_->Run(
         "UPDATE runs SET (status, finished_at, summary_json) = (SELECT status, "

@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,8 @@
 #include <iostream>
 #include <iterator>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -131,7 +134,10 @@ TEST_F(StoreTest, RoundTripsEveryOutcomeAndReason) {
     for (FailureReason reason : kAllFailureReasons) {
       const auto id = static_cast<std::int64_t>(episodes.size());
       const auto x = static_cast<double>(id);
-      episodes.push_back({id, outcome, reason, 0.01 * x, 0.5 + x, 1e-3 * x});
+      // Every other one with an end pose: a never-simulated target has none.
+      std::optional<PoseRecord> end;
+      if (id % 2 == 1) end = PoseRecord{{x, -x, 0.5}, {0.5, 0.5, -0.5, 0.5}};
+      episodes.push_back({id, outcome, reason, 0.01 * x, 0.5 + x, 1e-3 * x, end});
     }
   }
   episodes[3].epsilon = std::numeric_limits<double>::quiet_NaN();  // blown-up physics
@@ -156,6 +162,11 @@ TEST_F(StoreTest, RoundTripsEveryOutcomeAndReason) {
     }
     EXPECT_EQ(read[i].interference, episodes[i].interference);
     EXPECT_EQ(read[i].slip, episodes[i].slip);
+    ASSERT_EQ(read[i].X_GO_end.has_value(), episodes[i].X_GO_end.has_value());
+    if (read[i].X_GO_end) {
+      EXPECT_EQ(read[i].X_GO_end->t, episodes[i].X_GO_end->t);
+      EXPECT_EQ(read[i].X_GO_end->q, episodes[i].X_GO_end->q);
+    }
   }
   EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("episodes", 36)));  // 4 outcomes x 9 reasons
 }
@@ -284,7 +295,7 @@ TEST_F(StoreTest, RunGoesFromRunningToComplete) {
 TEST_F(StoreTest, EpisodesCloseWithTheirStage) {
   auto store = Store::Open(path_);
   const std::int64_t run = store->BeginRun(kRun);
-  const EpisodeRecord first{5, Outcome::kSuccess, FailureReason::kNone, 0.2, 0.01, 0.001};
+  const EpisodeRecord first{5, Outcome::kSuccess, FailureReason::kNone, 0.2, 0.01, 0.001, {}};
   store->AppendEpisodes(run, {first});
   EXPECT_THAT([&] { store->AppendEpisodes(run, {first}); },
               ThrowsMessage<std::runtime_error>(HasSubstr("UNIQUE constraint failed")));
@@ -292,8 +303,77 @@ TEST_F(StoreTest, EpisodesCloseWithTheirStage) {
   EXPECT_EQ(store->ReadEpisodes(run).size(), 1u);
   store->FinishEpisodes(run, 1.5);
   EXPECT_THAT(store->Stages(run), ElementsAre(IsStage("episodes", 1)));
-  EXPECT_THAT([&] { store->AppendEpisodes(run, {EpisodeRecord{6}}); },
-              ThrowsMessage<std::runtime_error>(HasSubstr("its episodes are complete")));
+  EXPECT_THAT(
+      [&] {
+        store->AppendEpisodes(run, {EpisodeRecord{6, {}, {}, 0, 0, 0, {}}});
+      },
+      ThrowsMessage<std::runtime_error>(HasSubstr("its episodes are complete")));
+}
+
+TEST_F(StoreTest, PerturbedCopiesFollowTheEpisodesUntilTheRunFinishes) {
+  auto store = Store::Open(path_);
+  const std::int64_t run = store->BeginRun(kRun);
+  store->FinishEpisodes(run, 1.0);
+  const PoseRecord end{{0.001, 0, 0.02}, {1, 0, 0, 0}};
+  store->AppendPerturbed(run,
+                         {{1, {7, Outcome::kFailure, FailureReason::kDropped, 0, 0, 0.01, end}},
+                          {0, {7, Outcome::kSuccess, FailureReason::kNone, 0.05, 0, 0.001, end}}});
+  EXPECT_THAT(
+      [&] {
+        store->AppendPerturbed(run, {{1, {}}});
+      },
+      ThrowsMessage<std::runtime_error>(HasSubstr("UNIQUE constraint failed")));
+  const std::vector<PerturbedEpisode> read = store->ReadPerturbed(run);
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_EQ(read[0].copy, 0);
+  EXPECT_EQ(read[0].episode.grasp_id, 7);
+  EXPECT_EQ(read[0].episode.epsilon, 0.05);
+  EXPECT_EQ(read[1].episode.reason, FailureReason::kDropped);
+  ASSERT_TRUE(read[1].episode.X_GO_end);
+  EXPECT_EQ(read[1].episode.X_GO_end->t, end.t);
+  store->FinishRun(run);
+  EXPECT_THAT(
+      [&] {
+        store->AppendPerturbed(run, {{2, {}}});
+      },
+      ThrowsMessage<std::runtime_error>(HasSubstr("the run is missing or not running")));
+}
+
+// A store of schema version 3 (before end poses and perturbed copies) is upgraded in place
+// by the first writer and keeps its rows; read-only, it is refused with the way out.
+TEST_F(StoreTest, AVersionThreeStoreIsUpgradedByItsFirstWriter) {
+  {
+    auto store = Store::Open(path_);
+    const std::int64_t run = store->BeginRun(kRun);
+    store->AppendEpisodes(run, {{4, Outcome::kSuccess, FailureReason::kNone, 0.1, 0, 0, {}}});
+  }
+  {
+    // Back to version 3's layout, as SQLite itself would have it.
+    std::unique_ptr<sqlite3, decltype(&sqlite3_close)> db(nullptr, sqlite3_close);
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path_.c_str(), &raw), SQLITE_OK);
+    db.reset(raw);
+    std::string sql = "DROP TABLE perturbed;";
+    for (const char* c :
+         {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y", "end_q_z"}) {
+      sql += std::string("ALTER TABLE episodes DROP COLUMN ") + c + ";";
+    }
+    sql += "PRAGMA user_version = 3;";
+    ASSERT_EQ(sqlite3_exec(db.get(), sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db.get());
+  }
+  EXPECT_THAT(
+      [&] { Store::Open(path_, Store::Access::kReadOnly); },
+      ThrowsMessage<InputError>(HasSubstr("store schema version 3: a command that writes")));
+  auto store = Store::Open(path_);
+  const std::vector<EpisodeRecord> kept = store->ReadEpisodes(1);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].epsilon, 0.1);
+  EXPECT_FALSE(kept[0].X_GO_end);
+  store->AppendPerturbed(1, {{0, {4, Outcome::kSuccess, FailureReason::kNone, 0.1, 0, 0, {}}}});
+  EXPECT_EQ(store->ReadPerturbed(1).size(), 1u);
+  store.reset();
+  EXPECT_NO_THROW(Store::Open(path_, Store::Access::kReadOnly));
 }
 
 TEST_F(StoreTest, ListsRunsWithTheirSummaries) {
@@ -340,9 +420,12 @@ TEST_F(StoreTest, CopiesACompleteRunBitForBit) {
     source->WriteGraspStage(source_run, "samples", grasps, 0.5);
     source->WriteGraspStage(source_run, "filtered_targets", MakeGrasps(3, 12), 0.25);
     source->AppendEpisodes(source_run,
-                           {{1, Outcome::kFailure, FailureReason::kDropped, 0, 0.5, 0.02},
-                            {3, Outcome::kSuccess, FailureReason::kNone, 0.125, 0, 0}});
+                           {{1, Outcome::kFailure, FailureReason::kDropped, 0, 0.5, 0.02, {}},
+                            {3, Outcome::kSuccess, FailureReason::kNone, 0.125, 0, 0, {}}});
     source->FinishEpisodes(source_run, 4.0);
+    source->AppendPerturbed(source_run, {{0,
+                                          {3, Outcome::kSuccess, FailureReason::kNone, 0.25, 0, 0,
+                                           PoseRecord{{0, 0.001, 0.03}, {1, 0, 0, 0}}}}});
     source->FinishRun(source_run, R"({"x": 1})");
     unfinished = source->BeginRun(kRun);
   }
@@ -366,6 +449,10 @@ TEST_F(StoreTest, CopiesACompleteRunBitForBit) {
   ASSERT_EQ(episodes.size(), 2u);
   EXPECT_EQ(episodes[1].epsilon, 0.125);
   EXPECT_EQ(episodes[0].reason, FailureReason::kDropped);
+  const std::vector<PerturbedEpisode> copies = store->ReadPerturbed(run);
+  ASSERT_EQ(copies.size(), 1u);
+  EXPECT_EQ(copies[0].episode.epsilon, 0.25);
+  EXPECT_EQ(copies[0].episode.X_GO_end->t[1], 0.001);
 
   EXPECT_THAT([&] { store->CopyRun(source_path, unfinished); },
               ThrowsMessage<InputError>(HasSubstr(source_path + ": has no complete run 3")));
@@ -384,7 +471,8 @@ TEST_F(StoreTest, AReadOnlyStoreIsReadAndCopiedFromAndLeftAlone) {
     auto source = Store::Open(path_);
     source_run = source->BeginRun(kRun);
     source->WriteGraspStage(source_run, "samples", MakeGrasps(5, 3), 0.5);
-    source->AppendEpisodes(source_run, {{1, Outcome::kSuccess, FailureReason::kNone, 0.25, 0, 0}});
+    source->AppendEpisodes(source_run,
+                           {{1, Outcome::kSuccess, FailureReason::kNone, 0.25, 0, 0, {}}});
     source->FinishEpisodes(source_run, 1.0);
     source->FinishRun(source_run);
   }
@@ -486,7 +574,7 @@ TEST_F(StoreTest, RejectsOtherSchemaVersion) {
   PatchHeader(path_, 60, 1);
   EXPECT_THAT([&] { Store::Open(path_); },
               ThrowsMessage<InputError>(
-                  HasSubstr(path_ + ": store schema version 1, but this build reads version 3")));
+                  HasSubstr(path_ + ": store schema version 1, but this build reads version 4")));
 }
 
 TEST_F(StoreTest, RejectsMissingDirectory) {

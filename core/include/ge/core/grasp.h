@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 namespace ge {
@@ -56,6 +57,16 @@ inline constexpr std::array<FailureReason, 9> kAllFailureReasons{
 std::string_view ToString(Outcome outcome);
 std::string_view ToString(FailureReason reason);
 
+/// A rigid pose as plain numbers, so that the records holding one stay trivially copyable
+/// (worker processes send them as their bytes).
+struct PoseRecord {
+  std::array<double, 3> t{0, 0, 0};     // translation (m)
+  std::array<double, 4> q{1, 0, 0, 0};  // unit quaternion w, x, y, z
+
+  static PoseRecord Of(const Eigen::Isometry3d& X);
+  Eigen::Isometry3d Isometry() const;
+};
+
 /// The verdict on one filtered target and the figures behind it.
 struct EpisodeRecord {
   std::int64_t grasp_id{0};
@@ -64,6 +75,9 @@ struct EpisodeRecord {
   double epsilon{0};       // Ferrari-Canny quality of the final contacts
   double interference{0};  // weighted pose change of the movable neighbours
   double slip{0};          // object motion relative to the jaws during the lift (m)
+  /// The part in the gripper frame (origin at the TCP) at the episode's end (after the
+  /// lift, when it got that far); none for a target that was never simulated.
+  std::optional<PoseRecord> X_GO_end{};
 };
 
 }  // namespace ge

@@ -19,6 +19,9 @@ class Rng {
   /// Uniform in [0, 1), 53 bits.
   double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  /// Standard normal, by Box-Muller from two uniforms (the second value is not kept, so
+  /// that each call consumes the same two draws).
+  double Gaussian();
 
  private:
   std::uint64_t s_[4];

@@ -13,6 +13,7 @@
 #include "ge/core/object_model.h"
 #include "ge/core/occupancy_map.h"
 #include "ge/core/planning_params.h"
+#include "ge/core/quality_params.h"
 #include "ge/core/sampling_params.h"
 #include "ge/core/sim_params.h"
 #include "ge/core/thresholds.h"
@@ -63,6 +64,8 @@ struct TaskSpec {
   FilterParams coverage_filter{FilterParams::Coverage()};  // C's
   SimParams simulation;
   PlanningParams planning;
+  RobustnessParams robustness;  // the robustness and alignment indices' perturbations
+  QualityParams quality;        // how the indices combine into Q
   std::uint64_t seed{0};
 };
 

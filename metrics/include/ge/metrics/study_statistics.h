@@ -12,12 +12,15 @@
 
 namespace ge::metrics {
 
-/// S, C, W and W20 of one evaluation (one seed); nullopt where undefined in it.
+/// S, C, W and W20 of one evaluation (one seed), its robustness R, alignment A and
+/// combined quality Q; nullopt where undefined in it.
 struct SeedMetrics {
   std::uint64_t seed{0};
   std::optional<double> S, C, W, W20;
+  std::optional<double> R, A, Q;
 };
 
+/// S, C, W and W20 from the metrics; R, A and Q are left to the caller.
 SeedMetrics MetricsOfSeed(std::uint64_t seed, const GripperMetrics& metrics);
 
 /// One evaluation as the statistics see it: its metrics and its counts, the counts in an
@@ -31,7 +34,7 @@ struct SeedResult {
 struct SeedStatistics {
   int seeds{0};
   /// Over the seeds where the metric is defined (n); nullopt when it is in none.
-  std::optional<Spread> S, C, W, W20;
+  std::optional<Spread> S, C, W, W20, R, A, Q;
   std::vector<Spread> counts;  // each over every seed, in the results' order
 };
 

@@ -9,6 +9,7 @@
 
 #include "ge/metrics/gripper_metrics.h"
 #include "ge/metrics/jaw_indices.h"
+#include "ge/metrics/robustness.h"
 #include "ge/metrics/wrench_quality.h"
 #include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/sampling.h"
@@ -55,12 +56,14 @@ struct Evaluation {
   /// The held targets (success or interference) left by the coverage filter: C's numerator.
   std::vector<GraspRecord> covered;
   /// False when stopped early: `episodes` then lacks some targets, and the metrics
-  /// count those as failures.
+  /// count those as failures; or the perturbed copies lack some.
   bool complete{true};
   std::int64_t resumed_episodes{0};  // found in the store, not simulated again
   ApproachSummary approach;
   metrics::GripperMetrics metrics;
   metrics::JawIndices jaw;                // the gripper's own: its jaws' stress and volume
+  metrics::RobustnessIndices robustness;  // over the successes' perturbed copies
+  std::optional<double> quality;          // Q, by the task's `quality:` weights
   std::int64_t simulated_steps{0};        // of the episodes simulated in this call
   std::string object_geometry;            // how the part's collision geometry was built
   std::string map_geometry;               // how the scanned map became boxes; "" for none
@@ -75,8 +78,9 @@ struct Evaluation {
 /// run in options.threads worker processes, each with its own Bullet workspace, and come
 /// back to this process's one store writer; an episode depends only on its grasp and the
 /// scene, so the result does not depend on the worker count or on where a run was
-/// interrupted. Store failures throw std::runtime_error; a store written
-/// with other settings throws InputError naming it.
+/// interrupted. Once every target has its episode, the successes' perturbed copies
+/// (task.robustness) run and are kept the same way. Store failures throw std::runtime_error; a
+/// store written with other settings throws InputError naming it.
 Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run);
 

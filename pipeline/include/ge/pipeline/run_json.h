@@ -26,9 +26,14 @@ nlohmann::ordered_json GraspSettingsJson(const TaskSpec& task);
 nlohmann::ordered_json CountsJson(const GraspDatabases& db);
 /// The simulation settings and the models behind the verdicts.
 nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchParams& w);
+/// How the successes are perturbed and the indices combine into Q: {robustness, quality}.
+nlohmann::ordered_json ScoringSettingsJson(const TaskSpec& task);
 /// Straight / planned / unreachable counts and the planning time.
 nlohmann::ordered_json ApproachJson(const ApproachSummary& a);
-/// What a finished evaluation found beyond its stored rows (the store's run summary).
+/// {copies, success, unstable, robustness, alignment (null when undefined)}.
+nlohmann::ordered_json RobustnessJson(const metrics::RobustnessIndices& r);
+/// What a finished evaluation found beyond its stored rows (the store's run summary), Q
+/// among them.
 nlohmann::ordered_json RunSummaryJson(const Evaluation& e);
 
 /// {stress_mpa, stress_at_mm (z in the jaw's frame), stress_index, volume_cm3, volume_index}.

@@ -28,6 +28,13 @@ inline constexpr std::string_view kCoveredDatabase{"covered"};
 /// The stage name FinishEpisodes records.
 inline constexpr std::string_view kEpisodesStage{"episodes"};
 
+/// A perturbed copy of one of a run's successes: copy k of n, episode.grasp_id the
+/// success it moves.
+struct PerturbedEpisode {
+  std::int64_t copy{0};
+  EpisodeRecord episode;
+};
+
 /// What a run was started with; stored verbatim.
 struct RunInfo {
   std::string kind;                 // one of kRunKinds
@@ -66,7 +73,8 @@ inline const StageInfo* FindStage(const std::vector<StageInfo>& stages, std::str
 /// episodes. Each grasp database is written in one transaction together with its `stages`
 /// row, so after a crash it is either listed with all its rows or absent. Episodes are
 /// committed as they end (AppendEpisodes); the `episodes` stage row, written once all are
-/// in, says the run's episodes are complete.
+/// in, says the run's episodes are complete. The perturbed copies of its successes follow,
+/// committed as they end too; the run's settings fix how many there are.
 ///
 /// Errors: a path that is not (and cannot become) a gripper-eval store throws InputError;
 /// any other SQLite failure throws std::runtime_error naming the file and SQLite's message,
@@ -110,6 +118,9 @@ class Store {
   /// Commits finished episodes of `run` in one transaction. The run must be running, its
   /// episodes stage not yet written, and no grasp id already recorded.
   void AppendEpisodes(std::int64_t run, const std::vector<EpisodeRecord>& episodes);
+  /// Commits perturbed copies of `run`'s successes in one transaction; the run must be
+  /// running and no copy number already recorded.
+  void AppendPerturbed(std::int64_t run, const std::vector<PerturbedEpisode>& copies);
   /// Writes the stage row kEpisodesStage, counting the run's episodes: no more may follow.
   void FinishEpisodes(std::int64_t run, double seconds);
 
@@ -117,6 +128,8 @@ class Store {
   std::vector<GraspRecord> ReadGrasps(std::int64_t run, std::string_view database) const;
   /// The episodes of `run`, by ascending grasp id. NaN figures read back as NaN.
   std::vector<EpisodeRecord> ReadEpisodes(std::int64_t run) const;
+  /// The perturbed copies of `run`, by ascending copy number.
+  std::vector<PerturbedEpisode> ReadPerturbed(std::int64_t run) const;
   /// The written stages of `run`, in the order they were written.
   std::vector<StageInfo> Stages(std::int64_t run) const;
 
