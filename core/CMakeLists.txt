@@ -22,6 +22,7 @@ add_library(ge_core
   src/task_params.cc
   src/bin_spec.cc
   src/task_spec.cc
+  src/study_input.cc
   src/study_spec.cc)
 add_library(ge::core ALIAS ge_core)
 target_include_directories(ge_core PUBLIC include PRIVATE src)

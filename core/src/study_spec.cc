@@ -7,6 +7,7 @@
 #include <set>
 
 #include "ge/core/gripper_file.h"
+#include "study_input.h"
 #include "yaml_input.h"
 
 namespace ge {
@@ -65,34 +66,6 @@ void ReadFiles(MapReader& in, const std::string& key, Load load, NameOf name_of,
   }
 }
 
-std::vector<std::uint64_t> ReadSeeds(MapReader& in) {
-  const YAML::Node node = in.Child("seeds");
-  std::vector<std::uint64_t> seeds;
-  if (node.IsScalar()) {
-    const std::int64_t count = in.Integer("seeds", std::nullopt);
-    in.Require(count >= 1 && count <= 100'000, "seeds", "be a count from 1 to 100000, or a list");
-    for (std::int64_t s = 1; s <= count; ++s) seeds.push_back(static_cast<std::uint64_t>(s));
-    return seeds;
-  }
-  in.Require(node.IsSequence() && node.size() > 0, "seeds",
-             "be a count, or a non-empty list of seeds");
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    std::int64_t seed = -1;
-    if (!node[i].IsScalar() || !YAML::convert<std::int64_t>::decode(node[i], seed) || seed < 0) {
-      ThrowInputError(LocationOf(in.file(), node[i]), "seeds[" + std::to_string(i) + "] (" +
-                                                          YAML::Dump(node[i]) +
-                                                          ") must be an integer, zero or more");
-    }
-    if (std::find(seeds.begin(), seeds.end(), static_cast<std::uint64_t>(seed)) != seeds.end()) {
-      ThrowInputError(LocationOf(in.file(), node[i]), "seeds[" + std::to_string(i) + "] (" +
-                                                          std::to_string(seed) +
-                                                          ") repeats an earlier seed");
-    }
-    seeds.push_back(static_cast<std::uint64_t>(seed));
-  }
-  return seeds;
-}
-
 }  // namespace
 
 StudySpec LoadStudyFile(const std::string& path) {
@@ -102,16 +75,7 @@ StudySpec LoadStudyFile(const std::string& path) {
   study.source = path;
   study.name = in.String("name", std::filesystem::path(path).stem().string());
   if (std::optional<MapReader> o = in.MaybeMap("overrides")) {
-    if (o->Has("samples")) {
-      // It replaces each task's sampling.n, so it obeys that field's rule.
-      SamplerParams sampling;
-      sampling.n = o->Integer("samples", std::nullopt);
-      if (const ParamField<SamplerParams>* bad =
-              FirstInvalidField(SamplerParams::Spec(), sampling)) {
-        o->Fail("samples", bad->info.must);
-      }
-      study.samples = sampling.n;
-    }
+    if (o->Has("samples")) study.samples = internal::ReadSampleCount(*o, "samples");
     o->Finish();
   }
   ReadFiles<GripperDesign>(
@@ -123,7 +87,7 @@ StudySpec LoadStudyFile(const std::string& path) {
   if (study.samples) {
     for (TaskSpec& task : study.tasks) task.sampling.n = *study.samples;
   }
-  study.seeds = ReadSeeds(in);
+  study.seeds = internal::ReadSeeds(in);
   in.Finish();
   return study;
 }
