@@ -46,10 +46,10 @@ std::string DisplayKey(const FieldInfo& info) {
   return suffix ? info.key + suffix : info.key;
 }
 
-void ThrowInvalidField(const std::string& section, const FieldInfo& info,
-                       const std::string& value) {
+std::string InvalidFieldMessage(const std::string& section, const FieldInfo& info,
+                                const std::string& value) {
   const std::string prefix = section.empty() ? "" : section + ".";
-  throw InputError(prefix + DisplayKey(info) + " (" + value + ") must " + info.must);
+  return prefix + DisplayKey(info) + " (" + value + ") must " + info.must;
 }
 
 }  // namespace internal

@@ -196,7 +196,7 @@ double MapReader::Length(const std::string& key, const std::optional<double>& fa
     return *fallback_m;
   }
   const double x = ScalarNumber(*name, node_[*name]);
-  return *name == key ? x : 1e-3 * x;
+  return *name == key ? x : kMetresPerMm * x;
 }
 
 double MapReader::Suffixed(const std::string& key, const UnitSuffix& unit,
@@ -238,7 +238,7 @@ Eigen::Vector3d MapReader::LengthVector(const std::string& key,
     return *fallback_m;
   }
   const Eigen::Vector3d v = Vector(*name, std::nullopt);
-  return *name == key ? v : Eigen::Vector3d(1e-3 * v);
+  return *name == key ? v : Eigen::Vector3d(kMetresPerMm * v);
 }
 
 bool MapReader::Bool(const std::string& key, bool fallback) {

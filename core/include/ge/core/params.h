@@ -43,6 +43,9 @@ struct UnitSuffix {
 };
 UnitSuffix SuffixOf(FieldKind kind);
 
+/// A length written as `key_mm` is read as this many metres per unit.
+inline constexpr double kMetresPerMm = 1e-3;
+
 /// The part of a field that does not depend on its struct.
 struct FieldInfo {
   std::string key;  // as in the file, without the `_mm` or another unit suffix
@@ -91,8 +94,9 @@ std::string FormatBox(const std::optional<Eigen::AlignedBox3d>& box);
 std::string ChoiceMust(const std::vector<std::string>& choices);
 /// The key as it names the field in a message: `key_deg` for an angle, else `key`.
 std::string DisplayKey(const FieldInfo& info);
-[[noreturn]] void ThrowInvalidField(const std::string& section, const FieldInfo& info,
-                                    const std::string& value);
+/// "section.key (value) must ...", the key as DisplayKey names it.
+std::string InvalidFieldMessage(const std::string& section, const FieldInfo& info,
+                                const std::string& value);
 
 template <typename P, typename T>
 ParamField<P> MakeField(const char* key, FieldKind kind, T P::*member, Check<P> ok,
@@ -209,12 +213,18 @@ const ParamField<P>* FirstInvalidField(const ParamSpec<P>& spec, const P& p) {
   return nullptr;
 }
 
-/// Throws InputError("section.key (value) must ...") for the first field that fails.
+/// "section.key (value) must ..." for the first field that fails, or "" when none does.
+template <typename P>
+std::string ParamsProblem(const ParamSpec<P>& spec, const P& p) {
+  const ParamField<P>* bad = FirstInvalidField(spec, p);
+  return bad ? internal::InvalidFieldMessage(spec.section, bad->info, bad->Describe(p)) : "";
+}
+
+/// Throws InputError(ParamsProblem(spec, p)) when some field fails.
 template <typename P>
 void ValidateParamsOrThrow(const ParamSpec<P>& spec, const P& p) {
-  if (const ParamField<P>* bad = FirstInvalidField(spec, p)) {
-    internal::ThrowInvalidField(spec.section, bad->info, bad->Describe(p));
-  }
+  const std::string problem = ParamsProblem(spec, p);
+  if (!problem.empty()) throw InputError(problem);
 }
 
 }  // namespace ge
