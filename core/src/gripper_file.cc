@@ -1,7 +1,11 @@
 #include "ge/core/gripper_file.h"
 
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
 
 #include "ge/core/jaw_mesh.h"
 #include "ge/core/mesh_io.h"
@@ -72,6 +76,13 @@ const ParamSpec<JawCutout>& RoundCutoutSpec() {
   return spec;
 }
 
+const ParamSpec<JawCutout>& CutoutTypeSpec(CutoutType type) {
+  return type == CutoutType::kPrismatic ? PrismaticCutoutSpec() : RoundCutoutSpec();
+}
+
+// A jaw whose file gives a `chamfer:` mapping; one without reads as depth and angle 0.
+bool HasChamfer(const JawParams& jaw) { return jaw.chamfer_depth != 0 || jaw.chamfer_angle != 0; }
+
 const ParamSpec<GripperDesign>& GripperSpec() {
   using P = GripperDesign;
   static const ParamSpec<P> spec{
@@ -118,8 +129,7 @@ void ReadCutout(MapReader& jaw_in, JawCutout* cut) {
   const std::string type = in.Choice("type", {"prismatic", "round"}, "prismatic");
   cut->type = type == "round" ? CutoutType::kRound : CutoutType::kPrismatic;
   ReadParams(in, CutoutSpec(), cut);
-  ReadParams(in, cut->type == CutoutType::kPrismatic ? PrismaticCutoutSpec() : RoundCutoutSpec(),
-             cut);
+  ReadParams(in, CutoutTypeSpec(cut->type), cut);
   in.Finish();
 }
 
@@ -151,6 +161,74 @@ void ReadJaw(MapReader& gripper_in, GripperDesign* g) {
   in.Finish();
 }
 
+// ReadJaw's checks, in its order.
+std::string JawProblem(const JawParams& jaw) {
+  std::string problem = ParamsProblem(JawSpec(), jaw);
+  if (problem.empty() && HasChamfer(jaw)) problem = ParamsProblem(ChamferSpec(), jaw);
+  if (problem.empty() && jaw.cutout.type != CutoutType::kNone) {
+    problem = ParamsProblem(CutoutSpec(), jaw.cutout);
+    if (problem.empty()) problem = ParamsProblem(CutoutTypeSpec(jaw.cutout.type), jaw.cutout);
+  }
+  if (problem.empty()) {
+    const std::string fit = JawParamsProblem(jaw);
+    if (!fit.empty()) problem = "jaw: " + fit;
+  }
+  return problem;
+}
+
+// The shortest decimal for which the loader's to_si * d is `si` exactly, or nullopt when no
+// double d gives it (rounding the product skips some doubles).
+std::optional<std::string> ExactDecimal(double si, double to_si) {
+  // Every d whose product rounds to si lies within two steps of the quotient.
+  double d = std::nextafter(std::nextafter(si / to_si, -INFINITY), -INFINITY);
+  std::optional<std::string> best;
+  int best_digits = 18;
+  for (int step = 0; step < 5; ++step, d = std::nextafter(d, INFINITY)) {
+    if (to_si * d != si) continue;
+    for (int digits = 1; digits < best_digits; ++digits) {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.*g", digits, d);
+      const double rounded = std::strtod(text, nullptr);
+      if (to_si * rounded != si) continue;
+      // The same value in its shortest spelling: 100 rather than 1e+02.
+      const std::to_chars_result end = std::to_chars(text, text + sizeof(text), rounded);
+      best = std::string(text, end.ptr);
+      best_digits = digits;
+    }
+  }
+  return best;
+}
+
+// The nearest decimal to si / to_si.
+std::string NearestDecimal(double si, double to_si) {
+  char text[32];
+  const std::to_chars_result end = std::to_chars(text, text + sizeof(text), si / to_si);
+  return std::string(text, end.ptr);
+}
+
+// One field as the loader reads it (ReadField): a length in mm, or in m where no mm decimal
+// is exact; a suffixed number in its unit; a plain number as it is.
+void EmitField(const FieldInfo& info, double si, YAML::Emitter* out) {
+  if (info.kind == FieldKind::kLength) {
+    if (const std::optional<std::string> mm = ExactDecimal(si, kMetresPerMm)) {
+      *out << YAML::Key << info.key + "_mm" << YAML::Value << *mm;
+      return;
+    }
+  }
+  const UnitSuffix unit = SuffixOf(info.kind);
+  *out << YAML::Key << internal::DisplayKey(info) << YAML::Value
+       << ExactDecimal(si, unit.to_si).value_or(NearestDecimal(si, unit.to_si));
+}
+
+template <typename P>
+void EmitFields(const ParamSpec<P>& spec, const P& p, YAML::Emitter* out) {
+  for (const ParamField<P>& field : spec.fields) {
+    double P::*const* member = std::get_if<double P::*>(&field.member);
+    GE_DEMAND(member != nullptr);
+    EmitField(field.info, p.**member, out);
+  }
+}
+
 }  // namespace
 
 GripperDesign LoadGripperFile(const std::string& path) {
@@ -163,6 +241,40 @@ GripperDesign LoadGripperFile(const std::string& path) {
   ReadParamsMap(in, "base", BaseSpec(), &g.base);
   in.Finish();
   return g;
+}
+
+std::string GripperDesignProblem(const GripperDesign& g) {
+  std::string problem = g.jaw_mesh ? "" : JawProblem(g.jaw);
+  if (problem.empty()) problem = ParamsProblem(GripperSpec(), g);
+  if (problem.empty()) problem = ParamsProblem(BaseSpec(), g.base);
+  return problem;
+}
+
+std::string GripperFileText(const GripperDesign& g) {
+  GE_DEMAND(!g.jaw_mesh);
+  const JawParams& jaw = g.jaw;
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << g.name;
+  out << YAML::Key << "jaw" << YAML::Value << YAML::BeginMap;
+  EmitFields(JawSpec(), jaw, &out);
+  if (HasChamfer(jaw)) {
+    out << YAML::Key << "chamfer" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    EmitFields(ChamferSpec(), jaw, &out);
+    out << YAML::EndMap;
+  }
+  if (jaw.cutout.type != CutoutType::kNone) {
+    out << YAML::Key << "cutout" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "type" << YAML::Value << (jaw.cutout.type == CutoutType::kRound ? "round" : "prismatic");
+    EmitFields(CutoutSpec(), jaw.cutout, &out);
+    EmitFields(CutoutTypeSpec(jaw.cutout.type), jaw.cutout, &out);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  EmitFields(GripperSpec(), g, &out);
+  out << YAML::Key << "base" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  EmitFields(BaseSpec(), g.base, &out);
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace ge

@@ -1,5 +1,11 @@
 #include "ge/core/gripper_file.h"
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "ge/core/random.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "temp_files.h"
@@ -8,7 +14,44 @@ namespace ge {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::IsEmpty;
 using ::testing::ThrowsMessage;
+
+// The seven reference grippers (SPEC §4), in name order.
+std::vector<std::string> ReferenceGripperFiles() {
+  std::vector<std::string> files;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(GE_SOURCE_DIR) + "/data/grippers")) {
+    files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Every field of two parametric designs, exactly.
+void ExpectSameDesign(const GripperDesign& a, const GripperDesign& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.jaw.length, b.jaw.length);
+  EXPECT_EQ(a.jaw.width, b.jaw.width);
+  EXPECT_EQ(a.jaw.depth, b.jaw.depth);
+  EXPECT_EQ(a.jaw.chamfer_depth, b.jaw.chamfer_depth);
+  EXPECT_EQ(a.jaw.chamfer_angle, b.jaw.chamfer_angle);
+  EXPECT_EQ(a.jaw.cutout.type, b.jaw.cutout.type);
+  EXPECT_EQ(a.jaw.cutout.depth, b.jaw.cutout.depth);
+  EXPECT_EQ(a.jaw.cutout.angle, b.jaw.cutout.angle);
+  EXPECT_EQ(a.jaw.cutout.radius, b.jaw.cutout.radius);
+  EXPECT_EQ(a.jaw.cutout.position, b.jaw.cutout.position);
+  EXPECT_EQ(a.jaw_mesh.has_value(), b.jaw_mesh.has_value());
+  EXPECT_EQ(a.tcp_offset, b.tcp_offset);
+  EXPECT_EQ(a.max_opening, b.max_opening);
+  EXPECT_EQ(a.max_force, b.max_force);
+  EXPECT_EQ(a.max_speed, b.max_speed);
+  EXPECT_EQ(a.friction, b.friction);
+  EXPECT_EQ(a.stress_limit, b.stress_limit);
+  EXPECT_EQ(a.volume_limit, b.volume_limit);
+  EXPECT_EQ(a.base.width, b.base.width);
+  EXPECT_EQ(a.base.height, b.base.height);
+}
 
 constexpr char kStandard[] = R"(name: standard
 jaw:
@@ -134,6 +177,100 @@ TEST(GripperFileTest, YamlSyntaxErrorGivesTheLine) {
   EXPECT_THAT(
       [&] { LoadGripperFile(path); },
       ThrowsMessage<InputError>(AllOf(HasSubstr("syntax.yaml:"), HasSubstr("YAML syntax"))));
+}
+
+TEST(GripperDesignProblemTest, EveryReferenceGripperIsADesign) {
+  const std::vector<std::string> files = ReferenceGripperFiles();
+  ASSERT_EQ(files.size(), 7u);
+  for (const std::string& file : files) {
+    EXPECT_THAT(GripperDesignProblem(LoadGripperFile(file)), IsEmpty()) << file;
+  }
+}
+
+// The loader's rules, in the loader's words with SI values: a jaw whose parts do not fit
+// together, a field against another field, a field alone.
+TEST(GripperDesignProblemTest, NamesTheFieldAndItsValue) {
+  const GripperDesign standard =
+      LoadGripperFile(std::string(GE_SOURCE_DIR) + "/data/grippers/a_standard.yaml");
+  GripperDesign deep = standard;
+  deep.jaw.cutout = {CutoutType::kPrismatic, 0.03, M_PI / 2, 0, 0.05};
+  EXPECT_EQ(GripperDesignProblem(deep), "jaw: cutout.depth (0.03) must be less than depth (0.025)");
+  GripperDesign far = standard;
+  far.tcp_offset = 0.12;
+  EXPECT_EQ(GripperDesignProblem(far),
+            "tcp_offset (0.12) must be zero or more and less than the jaw length");
+  GripperDesign weak = standard;
+  weak.max_force = -5;
+  EXPECT_EQ(GripperDesignProblem(weak), "max_force (-5) must be positive (N)");
+  GripperDesign steep = standard;
+  steep.jaw.chamfer_depth = 0.01;
+  steep.jaw.chamfer_angle = M_PI / 2;
+  EXPECT_EQ(GripperDesignProblem(steep),
+            "jaw.chamfer.angle_deg (90) must be between 0 and 90 degrees (exclusive)");
+}
+
+TEST(GripperFileTextTest, EveryReferenceGripperReadsBackTheSame) {
+  testing::TempDir dir;
+  for (const std::string& file : ReferenceGripperFiles()) {
+    SCOPED_TRACE(file);
+    const GripperDesign g = LoadGripperFile(file);
+    const std::string text = GripperFileText(g);
+    ExpectSameDesign(LoadGripperFile(dir.Write("written.yaml", text)), g);
+  }
+}
+
+// The default volume limit, 200e-6 m^3, is not the double that `200` reads as (200 * 1e-6),
+// so it is written as the decimal that reads back to it.
+TEST(GripperFileTextTest, WritesMillimetresAndDegrees) {
+  const GripperDesign f =
+      LoadGripperFile(std::string(GE_SOURCE_DIR) + "/data/grippers/f_chamfered_cutout.yaml");
+  EXPECT_EQ(GripperFileText(f), R"(name: f_chamfered_cutout
+jaw:
+  length_mm: 100
+  width_mm: 20
+  depth_mm: 25
+  chamfer: {depth_mm: 25, angle_deg: 45}
+  cutout: {type: prismatic, depth_mm: 10, position_mm: 20, angle_deg: 120}
+tcp_offset_mm: 20
+max_opening_mm: 100
+max_force: 50
+max_speed: 0.1
+friction: 0.4
+stress_limit_mpa: 25
+volume_limit_cm3: 200.00000000000003
+base: {width_mm: 40, height_mm: 30}
+)");
+}
+
+// Designs as a search leaves them: any double. Every length reads back exactly (in metres
+// where no mm decimal gives it), an angle to within one unit in the last place.
+TEST(GripperFileTextTest, ArbitraryValuesReadBackExactlyOrAnAngleOneUlpOff) {
+  testing::TempDir dir;
+  Rng rng(7, 0);
+  int in_metres = 0;
+  for (int i = 0; i < 300; ++i) {
+    GripperDesign g;
+    g.name = "a: b #c";
+    g.jaw.length = rng.Uniform(0.06, 0.14);
+    g.jaw.width = rng.Uniform(0.01, 0.03);
+    g.jaw.depth = rng.Uniform(0.015, 0.04);
+    g.jaw.chamfer_depth = rng.Uniform(0, 0.01);
+    g.jaw.chamfer_angle = rng.Uniform(0.4, 1.2);
+    g.jaw.cutout = {CutoutType::kRound, rng.Uniform(0.002, 0.008), 0, 0.01,
+                    rng.Uniform(0.03, 0.05)};
+    g.tcp_offset = rng.Uniform(0, 0.05);
+    g.max_force = rng.Uniform(20, 80);
+    g.friction = rng.Uniform(0.2, 0.8);
+    ASSERT_THAT(GripperDesignProblem(g), IsEmpty());
+    const std::string text = GripperFileText(g);
+    in_metres += text.find("length: ") != std::string::npos;
+    GripperDesign back = LoadGripperFile(dir.Write("g.yaml", text));
+    EXPECT_LE(std::abs(back.jaw.chamfer_angle - g.jaw.chamfer_angle),
+              std::nextafter(g.jaw.chamfer_angle, INFINITY) - g.jaw.chamfer_angle);
+    back.jaw.chamfer_angle = g.jaw.chamfer_angle;
+    ExpectSameDesign(back, g);
+  }
+  EXPECT_GT(in_metres, 0);  // the fallback was taken
 }
 
 }  // namespace

@@ -26,4 +26,17 @@ namespace ge {
 /// Throws InputError naming the file, line and key of the first bad value.
 GripperDesign LoadGripperFile(const std::string& path);
 
+/// Why `g` is not a design LoadGripperFile would accept, as one sentence naming the field
+/// and its value ("jaw.length (-0.1) must be positive", lengths in m, angles in degrees), or
+/// "" when it is one. The loader's own checks, in its order.
+std::string GripperDesignProblem(const GripperDesign& g);
+
+/// `g` as a gripper file that LoadGripperFile reads back to the same design: lengths as
+/// `_mm` keys, angles `_deg`, the limits `_mpa` and `_cm3`, each the shortest decimal that
+/// reads back to the same double. A length that no `_mm` decimal gives exactly is written
+/// in metres; an angle or a limit that none gives (the loader's product skips some doubles)
+/// is written as the nearest, a unit in the last place off. Cutout fields that its type does
+/// not use are left out. Demands a parametric jaw (no jaw_mesh).
+std::string GripperFileText(const GripperDesign& g);
+
 }  // namespace ge
