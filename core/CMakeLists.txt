@@ -23,7 +23,8 @@ add_library(ge_core
   src/bin_spec.cc
   src/task_spec.cc
   src/study_input.cc
-  src/study_spec.cc)
+  src/study_spec.cc
+  src/design_space.cc)
 add_library(ge::core ALIAS ge_core)
 target_include_directories(ge_core PUBLIC include PRIVATE src)
 target_link_libraries(ge_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assimp Threads::Threads)
@@ -45,7 +46,8 @@ ge_add_test(ge_core_test
   test/gripper_file_test.cc
   test/params_test.cc
   test/task_spec_test.cc
-  test/study_spec_test.cc)
+  test/study_spec_test.cc
+  test/design_space_test.cc)
 if(GE_BUILD_TESTS)
   target_include_directories(ge_core_test PRIVATE src)
   target_link_libraries(ge_core_test PRIVATE ge::core)

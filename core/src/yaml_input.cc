@@ -33,15 +33,6 @@ std::string Describe(const YAML::Node& value) {
   return text;
 }
 
-// A map's key as text. A key that is itself a list or a map (YAML allows `? [a, b]: 1`)
-// names no setting.
-std::string KeyText(const std::string& file, const std::string& prefix, const YAML::Node& key) {
-  if (!key.IsScalar()) {
-    ThrowInputError(LocationOf(file, key), prefix + "key (" + Describe(key) + ") must be a name");
-  }
-  return key.Scalar();
-}
-
 // Keys closer than this many edits to a known key are taken for typos of it.
 constexpr size_t kSuggestDistance = 3;
 
@@ -62,6 +53,14 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 }
 
 }  // namespace
+
+// A key that is itself a list or a map (YAML allows `? [a, b]: 1`) names no setting.
+std::string KeyText(const std::string& file, const std::string& prefix, const YAML::Node& key) {
+  if (!key.IsScalar()) {
+    ThrowInputError(LocationOf(file, key), prefix + "key (" + Describe(key) + ") must be a name");
+  }
+  return key.Scalar();
+}
 
 YAML::Node LoadYamlFile(const std::string& path) {
   std::error_code ec;

@@ -24,6 +24,9 @@ YAML::Node LoadYamlFile(const std::string& path);
 
 SourceLocation LocationOf(const std::string& file, const YAML::Node& node);
 
+/// A mapping's key as text; a key that is not a scalar throws "prefix.key (...) must be a name".
+std::string KeyText(const std::string& file, const std::string& prefix, const YAML::Node& key);
+
 /// Reads the keys of one YAML mapping. Each getter marks its key as known; Finish()
 /// throws on any key nobody asked for. Keys are reported with their full dotted path.
 class MapReader {
