@@ -6,6 +6,9 @@ add_library(ge_app STATIC
   src/scene_command.cc
   src/jaw_command.cc
   src/study_command.cc
+  src/optimize_command.cc
+  src/optimize_report.cc
+  src/stop_signal.cc
   src/study_report.cc
   src/run_report.cc
   src/progress.cc

@@ -15,6 +15,8 @@ void AddCaptureCommand(CLI::App* app);
 void AddSceneCommand(CLI::App* app);
 /// Adds `gripper-eval jaw`.
 void AddJawCommand(CLI::App* app);
+/// Adds `gripper-eval optimize`.
+void AddOptimizeCommand(CLI::App* app);
 /// Adds `gripper-eval study`, `merge` and `report`.
 void AddStudyCommands(CLI::App* app);
 

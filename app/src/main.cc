@@ -22,6 +22,7 @@ int Run(int argc, char** argv) {
   ge::app::AddCaptureCommand(&app);
   ge::app::AddSceneCommand(&app);
   ge::app::AddJawCommand(&app);
+  ge::app::AddOptimizeCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

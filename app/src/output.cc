@@ -24,6 +24,16 @@ void PrepareOutputDir(const std::filesystem::path& dir, const std::string& marke
   std::filesystem::remove(dir / "study.sqlite-shm", ec);
 }
 
+std::filesystem::path MakeOutputDir(const std::string& out) {
+  std::filesystem::path dir(out);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir, ec)) {
+    ThrowInputError({out}, "--out cannot be created: " + ec.message());
+  }
+  return dir;
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {

@@ -30,11 +30,11 @@ RunRow MakeRunRow(const std::string& task, const std::string& gripper, std::uint
   const auto number = [](const nlohmann::ordered_json& x) {
     return x.is_number() ? std::optional<double>(x.get<double>()) : std::nullopt;
   };
-  if (const auto r = summary.find("robustness"); r != summary.end()) {
-    row.metrics.R = number(r->at("robustness"));
-    row.metrics.A = number(r->at("alignment"));
+  if (const auto x = summary.find("indices"); x != summary.end()) {
+    row.metrics.R = number(x->at("robustness"));
+    row.metrics.A = number(x->at("alignment"));
+    row.metrics.Q = number(x->at("Q"));
   }
-  if (const auto q = summary.find("Q"); q != summary.end()) row.metrics.Q = number(*q);
   for (const auto& [name, value] : summary.at("counts").items()) {
     if (value.is_number_integer()) row.counts.emplace_back(name, value.get<std::int64_t>());
   }

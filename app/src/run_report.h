@@ -27,8 +27,8 @@ struct RunRow {
 /// The row of an evaluation, from its run summary (pipeline::RunSummaryJson). Its counts:
 /// the integers of the summary's "counts" in their order, then the episodes, the outcomes
 /// and every failure reason proper (0 when it did not occur); its indices the summary's
-/// "jaw" ones, its R, A and Q the summary's "robustness" and "Q" (none in a store older
-/// than them).
+/// "jaw" ones, its R, A and Q the summary's "indices" ones (none in a store older than
+/// them).
 RunRow MakeRunRow(const std::string& task, const std::string& gripper, std::uint64_t seed,
                   const metrics::GripperMetrics& metrics, std::int64_t episodes,
                   const nlohmann::ordered_json& summary);

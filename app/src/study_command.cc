@@ -1,4 +1,3 @@
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -9,8 +8,11 @@
 #include "ge/core/error.h"
 #include "ge/core/parallel.h"
 #include "ge/pipeline/study.h"
+#include "optimize_report.h"
+#include "output.h"
 #include "progress.h"
 #include "run_options.h"
+#include "stop_signal.h"
 #include "study_report.h"
 
 namespace ge::app {
@@ -18,37 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Set by SIGINT/SIGTERM: no new episode starts, and the finished ones are already stored.
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_signal = 0;
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler stores to it");
-
-extern "C" void OnStopSignal(int signal) {
-  g_signal = signal;
-  g_stop = true;
-}
-
-// One signal stops cleanly; a second one kills (SA_RESETHAND restores the default).
-void InstallStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = OnStopSignal;
-  action.sa_flags = SA_RESETHAND;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
 std::string StorePath(const fs::path& dir) { return (dir / "study.sqlite").string(); }
-
-fs::path MakeOutputDir(const std::string& out) {
-  fs::path dir(out);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir, ec)) {
-    ThrowInputError({out}, "--out cannot be created: " + ec.message());
-  }
-  return dir;
-}
 
 struct StudyOptions {
   std::string study_file;
@@ -81,7 +53,7 @@ void RunStudyCommand(const StudyOptions& options) {
   pipeline::StudyRunOptions run;
   run.threads = threads;
   run.shard = shard;
-  run.stop = &g_stop;
+  run.stop = &StopRequested();
   run.cache_dir = DefaultCacheDir();
   pipeline::StudyRunOutcome outcome;
   {
@@ -96,7 +68,7 @@ void RunStudyCommand(const StudyOptions& options) {
                  static_cast<long long>(outcome.already_complete) + outcome.completed,
                  static_cast<long long>(outcome.evaluations), shard.index, shard.count,
                  StorePath(dir).c_str());
-    throw ExitRequest(128 + (g_signal != 0 ? g_signal : SIGINT));
+    throw ExitRequest(StopExitCode());
   }
   std::printf("%s, shard %d/%d: %lld evaluations (%lld already complete), %d threads\n",
               study.name.c_str(), shard.index, shard.count,
@@ -182,11 +154,17 @@ void AddStudyCommands(CLI::App* app) {
 
   auto report_dir = std::make_shared<std::string>();
   CLI::App* report_cmd = app->add_subcommand(
-      "report", "Regenerate a study folder's reports and plots from its store alone");
+      "report", "Regenerate a study's or a design search's reports and plots from its store alone");
   report_cmd->add_option("dir", *report_dir, "study output folder")->required();
   report_cmd->callback([report_dir] {
-    Report(*store::Store::Open(StorePath(*report_dir), store::Store::Access::kReadOnly),
-           *report_dir);
+    const std::unique_ptr<store::Store> db =
+        store::Store::Open(StorePath(*report_dir), store::Store::Access::kReadOnly);
+    if (HoldsSearch(*db)) {
+      WriteSearchReports(*db, *report_dir);
+      std::printf("-> %s\n", (fs::path(*report_dir) / "report.json").c_str());
+      return;
+    }
+    Report(*db, *report_dir);
   });
 }
 

@@ -23,8 +23,7 @@ RunRow BeltRow(std::uint64_t seed, std::optional<double> s) {
       {"counts", {{"draws", 40}, {"sampler_exhausted", true}, {"filtered_targets", 7}}}};
   if (seed == 3) {
     summary["jaw"] = {{"stress_mpa", 2.4}, {"stress_index", 0.9}, {"volume_index", 0.5}};
-    summary["robustness"] = {{"copies", 10}, {"robustness", 0.75}, {"alignment", nullptr}};
-    summary["Q"] = 0.5;
+    summary["indices"] = {{"robustness", 0.75}, {"alignment", nullptr}, {"Q", 0.5}};
   }
   return MakeRunRow("belt", "a_standard", seed, m, 7, summary);
 }

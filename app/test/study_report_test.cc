@@ -63,8 +63,9 @@ void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, in
   if (bin) summary["bin"] = nlohmann::ordered_json::object();
   if (gripper == "a") {
     summary["jaw"] = {{"stress_index", 0.75}, {"volume_index", 0.25}};
-    summary["robustness"] = {{"robustness", 0.25 * static_cast<double>(seed)}, {"alignment", 0.5}};
-    summary["Q"] = 0.5 * static_cast<double>(seed);
+    summary["indices"] = {{"robustness", 0.25 * static_cast<double>(seed)},
+                          {"alignment", 0.5},
+                          {"Q", 0.5 * static_cast<double>(seed)}};
   }
   db->FinishRun(run, summary.dump());
 }

@@ -14,6 +14,7 @@
 #include "ge/core/random.h"
 #include "ge/grasp/se3_filter.h"
 #include "ge/metrics/combined_quality.h"
+#include "ge/pipeline/run_json.h"
 #include "ge/planning/approach_planner.h"
 #include "ge/sim/grasp_sim.h"
 #include "ge/store/store.h"
@@ -318,15 +319,6 @@ std::int64_t PerturbSuccesses(const EpisodeRunner& runner, const std::vector<Gra
   return steps;
 }
 
-// Q over the evaluation's indices, by the task's weights.
-std::optional<double> QualityOf(const Evaluation& e, const QualityParams& weights) {
-  const metrics::GripperMetrics& m = e.metrics;
-  return metrics::Quality(
-      {m.success_ratio, m.coverage, m.wrench, m.wrench_top20, e.robustness.robustness,
-       e.robustness.alignment, e.jaw.stress_index, e.jaw.volume_index},
-      weights);
-}
-
 }  // namespace
 
 Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
@@ -340,7 +332,7 @@ Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
     // A part the approach cannot see is no target: its run holds no grasps.
     if (!e.bin->seen) {
       e.metrics = metrics::ComputeGripperMetrics({}, 0, 0, 0);
-      e.quality = QualityOf(e, given.quality);
+      e.quality = metrics::Quality(IndicesOf(e), given.quality);
       return e;
     }
   }
@@ -399,7 +391,7 @@ Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
     e.simulated_steps += PerturbSuccesses(runner, targets, episodes, options, store, run, &e);
     e.seconds["robustness"] = perturbing.Seconds();
   }
-  e.quality = QualityOf(e, task.quality);
+  e.quality = metrics::Quality(IndicesOf(e), task.quality);
   return e;
 }
 

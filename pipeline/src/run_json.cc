@@ -130,15 +130,32 @@ nlohmann::ordered_json JawJson(const metrics::JawIndices& jaw) {
           {"volume_index", jaw.volume_index}};
 }
 
-nlohmann::ordered_json RobustnessJson(const metrics::RobustnessIndices& r) {
-  const auto or_null = [](const std::optional<double>& x) {
-    return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json();
+nlohmann::ordered_json IndicesJson(const metrics::QualityIndices& x,
+                                   const std::optional<double>& quality) {
+  const auto or_null = [](const std::optional<double>& v) {
+    return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
   };
-  return {{"copies", r.copies},
-          {"success", r.success},
-          {"unstable", r.unstable},
-          {"robustness", or_null(r.robustness)},
-          {"alignment", or_null(r.alignment)}};
+  return {{"success", or_null(x.success)},
+          {"coverage", or_null(x.coverage)},
+          {"wrench", or_null(x.wrench)},
+          {"wrench_top20", or_null(x.wrench_top20)},
+          {"robustness", or_null(x.robustness)},
+          {"alignment", or_null(x.alignment)},
+          {"stress", or_null(x.stress)},
+          {"volume", or_null(x.volume)},
+          {"Q", or_null(quality)}};
+}
+
+metrics::QualityIndices IndicesOf(const Evaluation& e) {
+  const metrics::GripperMetrics& m = e.metrics;
+  return {m.success_ratio,
+          m.coverage,
+          m.wrench,
+          m.wrench_top20,
+          e.robustness.robustness,
+          e.robustness.alignment,
+          e.jaw.stress_index,
+          e.jaw.volume_index};
 }
 
 nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
@@ -156,8 +173,9 @@ nlohmann::ordered_json RunSummaryJson(const Evaluation& e) {
                                     {"simulated_steps", e.simulated_steps},
                                     {"timings_s", e.seconds}};
   if (e.bin) summary["bin"] = BinPickJson(*e.bin);
-  summary["robustness"] = RobustnessJson(e.robustness);
-  summary["Q"] = e.quality ? nlohmann::ordered_json(*e.quality) : nlohmann::ordered_json();
+  const metrics::RobustnessIndices& r = e.robustness;
+  summary["perturbed"] = {{"copies", r.copies}, {"success", r.success}, {"unstable", r.unstable}};
+  summary["indices"] = IndicesJson(IndicesOf(e), e.quality);
   return summary;
 }
 

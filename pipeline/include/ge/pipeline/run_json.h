@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ge/core/task_spec.h"
+#include "ge/metrics/combined_quality.h"
 #include "ge/metrics/wrench_quality.h"
 #include "ge/pipeline/evaluation.h"
 #include "ge/pipeline/sampling.h"
@@ -30,8 +31,12 @@ nlohmann::ordered_json SimulationJson(const SimParams& p, const metrics::WrenchP
 nlohmann::ordered_json ScoringSettingsJson(const TaskSpec& task);
 /// Straight / planned / unreachable counts and the planning time.
 nlohmann::ordered_json ApproachJson(const ApproachSummary& a);
-/// {copies, success, unstable, robustness, alignment (null when undefined)}.
-nlohmann::ordered_json RobustnessJson(const metrics::RobustnessIndices& r);
+/// Every index Q may weigh, and Q: {success, coverage, wrench, wrench_top20, robustness,
+/// alignment, stress, volume, Q}, null where undefined.
+nlohmann::ordered_json IndicesJson(const metrics::QualityIndices& x,
+                                   const std::optional<double>& quality);
+/// The indices of an evaluation: its metrics, its perturbed copies' and its jaw's.
+metrics::QualityIndices IndicesOf(const Evaluation& e);
 /// What a finished evaluation found beyond its stored rows (the store's run summary), Q
 /// among them.
 nlohmann::ordered_json RunSummaryJson(const Evaluation& e);

@@ -1,0 +1,131 @@
+#include "optimize_report.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "chart.h"
+#include "ge/core/error.h"
+#include "ge/pipeline/optimize.h"
+#include "output.h"
+#include "run_report.h"
+
+namespace ge::app {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kIndexNames[] = {"success",    "coverage",  "wrench", "wrench_top20",
+                                       "robustness", "alignment", "stress", "volume"};
+
+// Every candidate the store records, in evaluation order.
+std::vector<Json> StoredCandidates(const store::Store& db) {
+  std::vector<Json> candidates;
+  for (int i = 0;; ++i) {
+    const std::optional<std::string> text = db.Meta(pipeline::CandidateKey(i));
+    if (!text) return candidates;
+    candidates.push_back(Json::parse(*text));
+  }
+}
+
+std::string Cell(const Json& x) { return x.is_number() ? CsvNumber(x.get<double>()) : ""; }
+
+// A problem or a missed constraint as one CSV cell.
+std::string TextCell(std::string text) {
+  std::replace(text.begin(), text.end(), ',', ';');
+  return text;
+}
+
+std::string SearchCsv(const Json& identity, const std::vector<Json>& candidates) {
+  std::string csv = "evaluation";
+  for (const Json& p : identity.at("parameters")) csv += "," + p.at("name").get<std::string>();
+  csv += ",feasible,objective,Q";
+  for (const char* name : kIndexNames) csv += std::string(",") + name;
+  csv += ",best_so_far,why_infeasible\n";
+  std::optional<double> best;
+  for (const Json& c : candidates) {
+    csv += std::to_string(c.at("index").get<int>());
+    for (const Json& x : c.at("x")) csv += "," + CsvNumber(x.get<double>());
+    const bool feasible = c.at("feasible").get<bool>();
+    const double objective = c.at("objective").get<double>();
+    if (feasible) best = std::max(best.value_or(objective), objective);
+    csv += std::string(",") + (feasible ? "1" : "0") + "," + CsvNumber(objective) + "," +
+           Cell(c.at("indices").at("Q"));
+    for (const char* name : kIndexNames) csv += "," + Cell(c.at("indices").at(name));
+    std::string why = c.at("problem").get<std::string>();
+    for (const Json& v : c.at("violated")) why += (why.empty() ? "" : "; ") + v.get<std::string>();
+    csv += "," + (best ? CsvNumber(*best) : std::string()) + "," + TextCell(why) + "\n";
+  }
+  return csv;
+}
+
+// Q per evaluation (infeasible ones as crosses on the axis) and the best so far.
+void DrawConvergence(const Json& identity, const std::vector<Json>& candidates,
+                     const std::filesystem::path& png) {
+  cv::Mat img(540, 960, CV_8UC3, chart::kWhite);
+  chart::DrawTitle(img, "Q per evaluation: " + identity.at("task").get<std::string>() + " from " +
+                            identity.at("start").get<std::string>());
+  const cv::Rect plot(80, 60, 840, 380);
+  double hi = 0;
+  for (const Json& c : candidates) hi = std::max(hi, c.at("objective").get<double>());
+  const chart::Axis x_axis =
+      chart::FitAxis(0, std::max(1.0, static_cast<double>(candidates.size()) - 1));
+  const chart::Axis y_axis = chart::FitAxis(0, std::max(hi, 0.05));
+  chart::DrawYAxis(img, plot, y_axis, "Q (objective)");
+  chart::DrawXAxis(img, plot, x_axis, "evaluation");
+  std::optional<cv::Point> last_best;
+  std::optional<double> best;
+  const int r = 4;
+  for (const Json& c : candidates) {
+    const int x = chart::XOf(plot, x_axis, c.at("index").get<double>());
+    const double objective = c.at("objective").get<double>();
+    const bool feasible = c.at("feasible").get<bool>();
+    if (feasible) {
+      chart::DrawMark(img, chart::Mark::kDot,
+                      cv::Rect(x - r, chart::YOf(plot, y_axis, objective) - r, 2 * r, 2 * r),
+                      chart::kPalette[0]);
+      best = std::max(best.value_or(objective), objective);
+    } else {
+      chart::DrawMark(img, chart::Mark::kCross,
+                      cv::Rect(x - r, chart::YOf(plot, y_axis, 0) - r, 2 * r, 2 * r),
+                      chart::kPalette[3]);
+    }
+    if (!best) continue;
+    const cv::Point at(x, chart::YOf(plot, y_axis, *best));
+    if (last_best) {
+      cv::line(img, *last_best, cv::Point(at.x, last_best->y), chart::kPalette[1], 2, cv::LINE_AA);
+      cv::line(img, cv::Point(at.x, last_best->y), at, chart::kPalette[1], 2, cv::LINE_AA);
+    }
+    last_best = at;
+  }
+  chart::Legend(
+      &img, {plot.x, plot.br().y + 62}, plot.width,
+      {{chart::Mark::kDot, chart::kPalette[0], "a feasible design's Q"},
+       {chart::Mark::kCross, chart::kPalette[3], "infeasible (invalid or a constraint missed)"},
+       {chart::Mark::kBar, chart::kPalette[1], "best so far"}});
+  chart::SavePng(img, png);
+}
+
+}  // namespace
+
+bool HoldsSearch(const store::Store& db) { return db.Meta(pipeline::kSearchKey).has_value(); }
+
+void WriteSearchReports(const store::Store& db, const std::filesystem::path& dir) {
+  const Json identity = Json::parse(*db.Meta(pipeline::kSearchKey));
+  const std::optional<std::string> ended = db.Meta(pipeline::kSearchResultKey);
+  const std::vector<Json> candidates = StoredCandidates(db);
+  WriteFileAtomically(dir / "optimize.csv", SearchCsv(identity, candidates));
+  // A search stopped before its end has no result yet.
+  const Json result = ended ? Json::parse(*ended) : Json();
+  const Json& best = result.is_null() ? result : result.at("best");
+  Json report = {{"search", identity},
+                 {"result", result},
+                 {"best", best.is_null() ? Json() : candidates.at(best.get<std::size_t>())},
+                 {"candidates", candidates}};
+  std::filesystem::create_directories(dir / "plots");
+  DrawConvergence(identity, candidates, dir / "plots" / "convergence.png");
+  WriteFileAtomically(dir / "report.json", report.dump(2) + "\n");
+}
+
+}  // namespace ge::app
