@@ -100,13 +100,13 @@ TEST_F(DesignSpaceTest, OnlyTheParametersAreRequired) {
 TEST_F(DesignSpaceTest, TheReferenceSpaceLoads) {
   const DesignSpace space =
       LoadDesignSpace(std::string(GE_SOURCE_DIR) + "/data/optimize/rotorcap_space.yaml");
-  EXPECT_EQ(space.parameters.size(), 7u);
+  EXPECT_EQ(space.parameters.size(), 6u);
   ASSERT_EQ(space.constraints.size(), 1u);
   EXPECT_EQ(space.constraints[0].index, "stress");
   EXPECT_EQ(space.constraints[0].at_least, 0.5);
   EXPECT_EQ(space.samples, 300);
   EXPECT_THAT(space.seeds, ElementsAre(1u, 2u, 3u));
-  EXPECT_EQ(space.budget, 40);
+  EXPECT_EQ(space.budget, 60);
 }
 
 TEST_F(DesignSpaceTest, ParameterValuesOfTheStandardGripper) {

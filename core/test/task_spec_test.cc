@@ -122,6 +122,37 @@ TEST_F(TaskSpecTest, PlanningSettingsAreReadAndChecked) {
               ThrowsMessage<InputError>(HasSubstr("planning.planner (prm) must be one of")));
 }
 
+TEST_F(TaskSpecTest, RobustnessAndQualitySettingsAreReadAndChecked) {
+  const TaskSpec defaults = LoadTaskFile(Task("object: parts/cap.yaml\n"));
+  EXPECT_EQ(defaults.robustness.n, 50);
+  EXPECT_EQ(defaults.quality.combine, "geometric");
+  EXPECT_EQ(defaults.quality.alignment, 0);
+  const TaskSpec task = LoadTaskFile(
+      Task("object: parts/cap.yaml\nrobustness: {n: 20, position_sigma_mm: 2, angle_sigma_deg: 5}\n"
+           "quality: {combine: sum, success: 2, volume: 0, wrench_full: 0.2}\n"));
+  EXPECT_EQ(task.robustness.n, 20);
+  EXPECT_NEAR(task.robustness.position_sigma, 0.002, 1e-15);
+  EXPECT_NEAR(task.robustness.angle_sigma, 5 * M_PI / 180, 1e-15);
+  EXPECT_EQ(task.quality.combine, "sum");
+  EXPECT_EQ(task.quality.success, 2);
+  EXPECT_EQ(task.quality.volume, 0);
+  EXPECT_EQ(task.quality.wrench_full, 0.2);
+  EXPECT_THAT([&] { LoadTaskFile(Task("object: parts/cap.yaml\nquality: {stress: -1}\n")); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "task.yaml:2:19: quality.stress (-1) must be zero or more, with some weight")));
+  EXPECT_THAT(
+      [&] {
+        LoadTaskFile(
+            Task("object: parts/cap.yaml\nquality: {success: 0, coverage: 0, wrench: 0, "
+                 "robustness: 0, stress: 0, volume: 0}\n"));
+      },
+      ThrowsMessage<InputError>(HasSubstr("with some weight above zero")));
+  EXPECT_THAT([&] { LoadTaskFile(Task("object: parts/cap.yaml\nquality: {combine: product}\n")); },
+              ThrowsMessage<InputError>(HasSubstr("quality.combine (product) must be one of")));
+  EXPECT_THAT([&] { LoadTaskFile(Task("object: parts/cap.yaml\nrobustness: {n: -1}\n")); },
+              ThrowsMessage<InputError>(HasSubstr("task.yaml:2:17: robustness.n (-1) must be")));
+}
+
 TEST_F(TaskSpecTest, InlineObjectResolvesItsMeshBesideTheTask) {
   const TaskSpec task = LoadTaskFile(
       Task("object:\n  name: inline\n  mesh: " + testing::SharedData("meshes/rotorcap.stl") +

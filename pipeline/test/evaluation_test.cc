@@ -61,6 +61,33 @@ TEST(EvaluationTest, AJawThickerThanTheGapsHitsTheNeighbours) {
   EXPECT_LT(clumsy.metrics.counts.num_success, flat.metrics.counts.num_success);
 }
 
+// The copies of the successes re-simulated without noise end as their originals did; with
+// more noise than the default, fewer hold.
+TEST(EvaluationTest, RobustnessIsOneWithoutNoiseAndFallsWithIt) {
+  TaskSpec task = LoneCylinder(60);
+  task.robustness.position_sigma = 0;
+  task.robustness.angle_sigma = 0;
+  const Evaluation exact = EvaluateOnTwoThreads(task, Reference("c_flat"));
+  ASSERT_GT(exact.metrics.counts.num_success, 10);
+  EXPECT_EQ(exact.robustness.copies, 50);
+  EXPECT_EQ(exact.robustness.robustness, 1.0);
+  EXPECT_FALSE(exact.robustness.alignment);  // no noise to compare against
+
+  task.robustness = RobustnessParams{};  // 3 mm, 8 degrees
+  const Evaluation noisy = EvaluateOnTwoThreads(task, Reference("c_flat"));
+  task.robustness.position_sigma = 0.015;
+  task.robustness.angle_sigma = 40 * M_PI / 180;
+  const Evaluation noisier = EvaluateOnTwoThreads(task, Reference("c_flat"));
+  ASSERT_TRUE(noisy.robustness.robustness && noisier.robustness.robustness);
+  EXPECT_LE(*noisy.robustness.robustness, 1.0);
+  EXPECT_LT(*noisier.robustness.robustness, *noisy.robustness.robustness);
+  EXPECT_LT(*noisier.robustness.robustness, 0.9);
+  EXPECT_EQ(noisy.metrics.counts.num_success, exact.metrics.counts.num_success);
+  // The flat jaw bends past its stress limit (index 0): Q's geometric mean is 0 however it
+  // holds.
+  EXPECT_EQ(noisy.quality, 0.0);
+}
+
 void ExpectSameEpisodes(const std::vector<EpisodeRecord>& a, const std::vector<EpisodeRecord>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -69,6 +96,11 @@ void ExpectSameEpisodes(const std::vector<EpisodeRecord>& a, const std::vector<E
     EXPECT_EQ(a[i].reason, b[i].reason);
     EXPECT_EQ(a[i].epsilon, b[i].epsilon);
     EXPECT_EQ(a[i].interference, b[i].interference);
+    ASSERT_EQ(a[i].X_GO_end.has_value(), b[i].X_GO_end.has_value());
+    if (a[i].X_GO_end) {
+      EXPECT_EQ(a[i].X_GO_end->t, b[i].X_GO_end->t);
+      EXPECT_EQ(a[i].X_GO_end->q, b[i].X_GO_end->q);
+    }
   }
 }
 
@@ -99,6 +131,10 @@ TEST(EvaluationTest, AResumedRunKeepsItsEpisodesAndEndsAsAWholeOne) {
   EXPECT_EQ(store->Stages(run).size(), 4u);  // the databases, but no episodes stage
   const std::size_t kept = whole.episodes.size() / 3;
   store->AppendEpisodes(run, {whole.episodes.begin(), whole.episodes.begin() + kept});
+  // And a few of the perturbed copies, which only run once every episode is in.
+  const std::vector<store::PerturbedEpisode> copies = whole_store->ReadPerturbed(whole_run);
+  ASSERT_EQ(copies.size(), static_cast<std::size_t>(task.robustness.n));
+  store->AppendPerturbed(run, {copies.begin() + 3, copies.begin() + 9});
 
   options.stop = nullptr;
   Progress progress;
@@ -111,6 +147,15 @@ TEST(EvaluationTest, AResumedRunKeepsItsEpisodesAndEndsAsAWholeOne) {
   ExpectSameEpisodes(store->ReadEpisodes(run), whole.episodes);
   EXPECT_EQ(resumed.metrics.success_ratio, whole.metrics.success_ratio);
   EXPECT_EQ(resumed.metrics.wrench, whole.metrics.wrench);
+  EXPECT_EQ(resumed.robustness.robustness, whole.robustness.robustness);
+  EXPECT_EQ(resumed.robustness.alignment, whole.robustness.alignment);
+  EXPECT_EQ(resumed.quality, whole.quality);
+  std::vector<EpisodeRecord> resumed_copies, whole_copies;
+  for (const store::PerturbedEpisode& c : store->ReadPerturbed(run)) {
+    resumed_copies.push_back(c.episode);
+  }
+  for (const store::PerturbedEpisode& c : copies) whole_copies.push_back(c.episode);
+  ExpectSameEpisodes(resumed_copies, whole_copies);
   EXPECT_EQ(store->Stages(run).back().name, "episodes");
   EXPECT_EQ(store->Stages(run).back().count, static_cast<std::int64_t>(whole.episodes.size()));
 }
