@@ -1,6 +1,6 @@
 # libFuzzer targets (GE_FUZZ=ON, with clang), one per reader of outside data; see
 # fuzz/fuzz_readers.cc and scripts/fuzz.
-set(GE_FUZZ_READERS task gripper object study intrinsics mesh_stl mesh_obj mesh_ply cloud_pcd
+set(GE_FUZZ_READERS task gripper object study space intrinsics mesh_stl mesh_obj mesh_ply cloud_pcd
     cloud_ply depth_png depth_tiff depth_exr octomap store)
 foreach(reader ${GE_FUZZ_READERS})
   add_executable(ge_fuzz_${reader} fuzz_readers.cc)

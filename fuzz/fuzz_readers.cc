@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 
+#include "ge/core/design_space.h"
 #include "ge/core/error.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/mesh_io.h"
@@ -50,6 +51,7 @@ const std::map<std::string, Reader>& Readers() {
       {"gripper", {".yaml", [](const std::string& p) { ge::LoadGripperFile(p); }}},
       {"object", {".yaml", [](const std::string& p) { ge::LoadObjectFile(p); }}},
       {"study", {".yaml", [](const std::string& p) { ge::LoadStudyFile(p); }}},
+      {"space", {".yaml", [](const std::string& p) { ge::LoadDesignSpace(p); }}},
       {"intrinsics", {".yaml", [](const std::string& p) { ge::LoadIntrinsicsFile(p); }}},
       {"mesh_stl", {".stl", [](const std::string& p) { ge::LoadMesh(p, {}, nullptr); }}},
       {"mesh_obj", {".obj", [](const std::string& p) { ge::LoadMesh(p, {}, nullptr); }}},
