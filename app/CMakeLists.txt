@@ -5,6 +5,7 @@ add_library(ge_app STATIC
   src/capture_command.cc
   src/scene_command.cc
   src/jaw_command.cc
+  src/jaw_picture.cc
   src/study_command.cc
   src/optimize_command.cc
   src/optimize_report.cc

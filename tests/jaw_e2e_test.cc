@@ -2,7 +2,9 @@
 // the jaw the episodes use, and refuses a bad gripper file without writing anything.
 
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <utility>
 
 #include "ge/core/gripper.h"
 #include "ge/core/gripper_file.h"
@@ -31,6 +33,38 @@ TEST(JawCommand, WritesTheCutoutJawInMillimetres) {
   EXPECT_EQ(printed.triangles.size(), jaw.triangles.size());
   EXPECT_NEAR(printed.SignedVolume(), jaw.SignedVolume(), 1e-6 * jaw.SignedVolume());
   EXPECT_TRUE(printed.Bounds().isApprox(jaw.Bounds(), 1e-6));
+}
+
+// The picture is drawn from the same mesh: the chamfered jaw's side view is narrower at the
+// tip than at the base, the plain jaw's is not.
+TEST(JawCommand, DrawsTheJawInFourViews) {
+  testing::TempDir dir;
+  const auto side_widths = [&](const std::string& name) {
+    const std::string png = dir.Path(name + ".png");
+    const testing::RunResult run = testing::RunTool(
+        "jaw " + std::string(GE_SOURCE_DIR) + "/data/grippers/" + name + ".yaml --png " + png);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    const cv::Mat img = cv::imread(png);
+    EXPECT_EQ(img.cols, 1200);
+    // The side view's first quarter, just under the tip and just over the base.
+    const auto inked = [&](int y) {
+      int n = 0;
+      for (int x = 0; x < img.cols / 4; ++x)
+        n += img.at<cv::Vec3b>(y, x) != cv::Vec3b(255, 255, 255);
+      return n;
+    };
+    return std::pair<int, int>(inked(130), inked(320));
+  };
+  const auto [chamfered_tip, chamfered_base] = side_widths("b_chamfered");
+  const auto [plain_tip, plain_base] = side_widths("a_standard");
+  EXPECT_GT(plain_base, 20);
+  EXPECT_NEAR(plain_tip, plain_base, 3);
+  EXPECT_LT(chamfered_tip, chamfered_base * 3 / 4);
+  // Neither output named: nothing to do, and said so.
+  const testing::RunResult none =
+      testing::RunTool("jaw " + std::string(GE_SOURCE_DIR) + "/data/grippers/a_standard.yaml");
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+  EXPECT_THAT(none.output, HasSubstr("give --stl OUT.stl, --png OUT.png or both"));
 }
 
 TEST(JawCommand, ABadGripperFileExitsTwoAndWritesNothing) {

@@ -14,6 +14,8 @@
 #include "ge/core/parallel.h"
 #include "ge/pipeline/optimize.h"
 #include "ge/store/store.h"
+#include "chart.h"
+#include "jaw_picture.h"
 #include "optimize_report.h"
 #include "output.h"
 #include "run_options.h"
@@ -101,9 +103,11 @@ void RunOptimize(const OptimizeCliOptions& options) {
     return;
   }
   const pipeline::Candidate& c = result.candidates[*result.best];
-  WriteFileAtomically(dir / "best_jaw.stl", BinaryStl(JawMesh(c.design), 1000));
+  const TriangleMesh jaw = JawMesh(c.design);
+  WriteFileAtomically(dir / "best_jaw.stl", BinaryStl(jaw, 1000));
+  chart::SavePng(JawPicture(jaw, "jaw of " + c.design.name), dir / "best_jaw.png");
   WriteFileAtomically(dir / "best.yaml", GripperFileText(c.design));
-  std::printf("best: evaluation %d, Q %.4f -> %s, %s, %s\n", c.index, c.objective,
+  std::printf("best: evaluation %d, Q %.4f -> %s, %s (and .png), %s\n", c.index, c.objective,
               (dir / "best.yaml").c_str(), (dir / "best_jaw.stl").c_str(),
               (dir / "report.json").c_str());
 }
