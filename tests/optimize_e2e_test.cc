@@ -62,6 +62,12 @@ TEST(OptimizeKilled, ARerunEndsWithTheDesignOfAnUninterruptedSearch) {
   EXPECT_GT(report["best"]["indices"]["Q"].get<double>(), 0);
   EXPECT_TRUE(fs::exists(dir.Path("whole/plots/convergence.png")));
   EXPECT_GT(fs::file_size(dir.Path("whole/best_jaw.stl")), 84u);  // header and count, then facets
+  // `report` redraws the search's reports from its store alone.
+  const std::string csv = ReadFile(dir.Path("whole/optimize.csv"));
+  fs::remove(dir.Path("whole/optimize.csv"));
+  const testing::RunResult report_run = testing::RunTool("report " + dir.Path("whole"));
+  ASSERT_EQ(report_run.exit_code, 0) << report_run.output;
+  EXPECT_EQ(ReadFile(dir.Path("whole/optimize.csv")), csv);
 
   // One thread, killed once some candidates are in and before the last.
   const std::string killed = dir.Path("killed");

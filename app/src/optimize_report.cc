@@ -67,11 +67,17 @@ void DrawConvergence(const Json& identity, const std::vector<Json>& candidates,
   chart::DrawTitle(img, "Q per evaluation: " + identity.at("task").get<std::string>() + " from " +
                             identity.at("start").get<std::string>());
   const cv::Rect plot(80, 60, 840, 380);
-  double hi = 0;
-  for (const Json& c : candidates) hi = std::max(hi, c.at("objective").get<double>());
+  // The feasible designs' range, so that small gains show; infeasible ones sit on the axis.
+  std::optional<double> lo, hi;
+  for (const Json& c : candidates) {
+    if (!c.at("feasible").get<bool>()) continue;
+    const double q = c.at("objective").get<double>();
+    lo = std::min(lo.value_or(q), q);
+    hi = std::max(hi.value_or(q), q);
+  }
   const chart::Axis x_axis =
       chart::FitAxis(0, std::max(1.0, static_cast<double>(candidates.size()) - 1));
-  const chart::Axis y_axis = chart::FitAxis(0, std::max(hi, 0.05));
+  const chart::Axis y_axis = chart::FitAxis(lo.value_or(0), hi.value_or(1));
   chart::DrawYAxis(img, plot, y_axis, "Q (objective)");
   chart::DrawXAxis(img, plot, x_axis, "evaluation");
   std::optional<cv::Point> last_best;
@@ -88,7 +94,7 @@ void DrawConvergence(const Json& identity, const std::vector<Json>& candidates,
       best = std::max(best.value_or(objective), objective);
     } else {
       chart::DrawMark(img, chart::Mark::kCross,
-                      cv::Rect(x - r, chart::YOf(plot, y_axis, 0) - r, 2 * r, 2 * r),
+                      cv::Rect(x - r, chart::YOf(plot, y_axis, y_axis.lo) - r, 2 * r, 2 * r),
                       chart::kPalette[3]);
     }
     if (!best) continue;
@@ -99,11 +105,11 @@ void DrawConvergence(const Json& identity, const std::vector<Json>& candidates,
     }
     last_best = at;
   }
-  chart::Legend(
-      &img, {plot.x, plot.br().y + 62}, plot.width,
-      {{chart::Mark::kDot, chart::kPalette[0], "a feasible design's Q"},
-       {chart::Mark::kCross, chart::kPalette[3], "infeasible (invalid or a constraint missed)"},
-       {chart::Mark::kBar, chart::kPalette[1], "best so far"}});
+  chart::Legend(&img, {plot.x, plot.br().y + 62}, plot.width,
+                {{chart::Mark::kDot, chart::kPalette[0], "a feasible design's Q"},
+                 {chart::Mark::kCross, chart::kPalette[3],
+                  "infeasible (invalid, or a constraint missed): on the axis"},
+                 {chart::Mark::kBar, chart::kPalette[1], "best so far"}});
   chart::SavePng(img, png);
 }
 
