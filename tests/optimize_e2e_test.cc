@@ -20,14 +20,16 @@ namespace {
 using testing::ReadFile;
 namespace fs = std::filesystem;
 
-// Two parameters, six evaluations of N = 40 on one seed: a search of some 15 s.
-constexpr char kSpace[] =
+// Two parameters, six evaluations of N = 40 on one seed, then the flat jaw on it: a search
+// of some 15 s.
+const std::string kSpace =
     "parameters:\n"
     "  jaw.depth: {min_mm: 10, max_mm: 30}\n"
     "  jaw.length: {min_mm: 60, max_mm: 120}\n"
     "samples: 40\n"
     "seeds: 1\n"
-    "budget: 6\n";
+    "budget: 6\n"
+    "compare: [" GE_SOURCE_DIR "/data/grippers/c_flat.yaml]\n";
 
 std::string Args(const std::string& space, const std::string& out) {
   return "optimize --task data/tasks/table_cylinders.yaml --start data/grippers/a_standard.yaml "
@@ -62,6 +64,11 @@ TEST(OptimizeKilled, ARerunEndsWithTheDesignOfAnUninterruptedSearch) {
   EXPECT_GT(report["best"]["indices"]["Q"].get<double>(), 0);
   EXPECT_TRUE(fs::exists(dir.Path("whole/plots/convergence.png")));
   EXPECT_GT(fs::file_size(dir.Path("whole/best_jaw.stl")), 84u);  // header and count, then facets
+  // The flat jaw beside the best design: it breaks (stress index 0), so its Q is 0.
+  ASSERT_EQ(report["compared"].size(), 1u);
+  EXPECT_EQ(report["compared"][0]["name"], "c_flat");
+  EXPECT_EQ(report["compared"][0]["indices"]["Q"], 0.0);
+  EXPECT_TRUE(fs::exists(dir.Path("whole/plots/compare.png")));
   // `report` redraws the search's reports from its store alone.
   const std::string csv = ReadFile(dir.Path("whole/optimize.csv"));
   fs::remove(dir.Path("whole/optimize.csv"));
@@ -88,6 +95,7 @@ TEST(OptimizeKilled, ARerunEndsWithTheDesignOfAnUninterruptedSearch) {
   EXPECT_NE(resumed.output.find("(stored)"), std::string::npos) << resumed.output;
   EXPECT_EQ(ReadFile(killed + "/best.yaml"), ReadFile(dir.Path("whole/best.yaml")));
   EXPECT_EQ(ReadFile(killed + "/optimize.csv"), ReadFile(dir.Path("whole/optimize.csv")));
+  EXPECT_EQ(ReadFile(killed + "/compare.csv"), ReadFile(dir.Path("whole/compare.csv")));
 }
 
 struct BadSpace {

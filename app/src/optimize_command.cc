@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "chart.h"
 #include "commands.h"
 #include "ge/core/content_cache.h"
 #include "ge/core/design_space.h"
@@ -14,7 +15,6 @@
 #include "ge/core/parallel.h"
 #include "ge/pipeline/optimize.h"
 #include "ge/store/store.h"
-#include "chart.h"
 #include "jaw_picture.h"
 #include "optimize_report.h"
 #include "output.h"
@@ -103,6 +103,12 @@ void RunOptimize(const OptimizeCliOptions& options) {
     return;
   }
   const pipeline::Candidate& c = result.candidates[*result.best];
+  for (const pipeline::Compared& other : result.compared) {
+    char q[32] = "-";
+    if (other.quality) std::snprintf(q, sizeof q, "%.4f", *other.quality);
+    std::printf("  against %-20s Q %s%s\n", other.name.c_str(), q,
+                other.resumed ? "  (stored)" : "");
+  }
   const TriangleMesh jaw = JawMesh(c.design);
   WriteFileAtomically(dir / "best_jaw.stl", BinaryStl(jaw, 1000));
   chart::SavePng(JawPicture(jaw, "jaw of " + c.design.name), dir / "best_jaw.png");

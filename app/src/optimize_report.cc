@@ -19,13 +19,13 @@ using Json = nlohmann::ordered_json;
 constexpr const char* kIndexNames[] = {"success",    "coverage",  "wrench", "wrench_top20",
                                        "robustness", "alignment", "stress", "volume"};
 
-// Every candidate the store records, in evaluation order.
-std::vector<Json> StoredCandidates(const store::Store& db) {
-  std::vector<Json> candidates;
+// Every record the store holds under key(0), key(1), … in order.
+std::vector<Json> StoredRecords(const store::Store& db, std::string (*key)(int)) {
+  std::vector<Json> records;
   for (int i = 0;; ++i) {
-    const std::optional<std::string> text = db.Meta(pipeline::CandidateKey(i));
-    if (!text) return candidates;
-    candidates.push_back(Json::parse(*text));
+    const std::optional<std::string> text = db.Meta(key(i));
+    if (!text) return records;
+    records.push_back(Json::parse(*text));
   }
 }
 
@@ -58,6 +58,64 @@ std::string SearchCsv(const Json& identity, const std::vector<Json>& candidates)
     csv += "," + (best ? CsvNumber(*best) : std::string()) + "," + TextCell(why) + "\n";
   }
   return csv;
+}
+
+// The indices of each design (the best first, then the compared grippers), and Q.
+std::string CompareCsv(const std::vector<std::pair<std::string, Json>>& rows) {
+  std::string csv = "gripper,Q";
+  for (const char* name : kIndexNames) csv += std::string(",") + name;
+  csv += "\n";
+  for (const auto& [name, indices] : rows) {
+    csv += name + "," + Cell(indices.at("Q"));
+    for (const char* index : kIndexNames) csv += "," + Cell(indices.at(index));
+    csv += "\n";
+  }
+  return csv;
+}
+
+// A table of bars: a row per design, a column per index as Q weighs it (W and W20 against
+// wrench_full, C clipped at 1), each bar its value with the figure beside it.
+void DrawComparison(const Json& identity, const std::vector<std::pair<std::string, Json>>& rows,
+                    const std::filesystem::path& png) {
+  const double wrench_full = identity.at("quality").at("wrench_full").get<double>();
+  struct Column {
+    const char* key;
+    const char* label;
+    double full;
+  };
+  const std::vector<Column> columns = {{"Q", "Q", 1},           {"success", "S", 1},
+                                       {"coverage", "C", 1},    {"wrench", "W", wrench_full},
+                                       {"robustness", "R", 1},  {"alignment", "A", 1},
+                                       {"stress", "stress", 1}, {"volume", "volume", 1}};
+  constexpr int kName = 200, kCell = 125, kRow = 30, kTop = 80;
+  cv::Mat img(kTop + kRow * static_cast<int>(rows.size()) + 20,
+              kName + kCell * static_cast<int>(columns.size()) + 20, CV_8UC3, chart::kWhite);
+  chart::DrawTitle(img, "Best design and compared grippers, " +
+                            identity.at("task").get<std::string>() + ", same seeds");
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    chart::Text(img, columns[c].label, {kName + static_cast<int>(c) * kCell + 4, kTop - 10},
+                chart::kBody);
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const int y = kTop + static_cast<int>(r) * kRow;
+    if (r % 2 == 0) cv::rectangle(img, cv::Rect(0, y, img.cols, kRow), chart::kBand, cv::FILLED);
+    chart::Text(img, rows[r].first, {10, y + 20}, chart::kBody);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const Json& v = rows[r].second.at(columns[c].key);
+      const int x = kName + static_cast<int>(c) * kCell + 4;
+      if (!v.is_number()) {
+        chart::Text(img, "-", {x, y + 20}, chart::kSmall, chart::Align::kLeft, chart::kMuted);
+        continue;
+      }
+      const double share = std::clamp(v.get<double>() / columns[c].full, 0.0, 1.0);
+      const cv::Scalar colour = chart::kPalette[r == 0 ? 1 : 0];
+      cv::rectangle(img, cv::Rect(x, y + 6, static_cast<int>(std::lround(60 * share)), kRow - 12),
+                    colour, cv::FILLED);
+      chart::Text(img, chart::Fixed(v.get<double>(), columns[c].full < 1 ? 3 : 2), {x + 64, y + 20},
+                  chart::kSmall);
+    }
+  }
+  chart::SavePng(img, png);
 }
 
 // Q per evaluation (infeasible ones as crosses on the axis) and the best so far.
@@ -120,7 +178,8 @@ bool HoldsSearch(const store::Store& db) { return db.Meta(pipeline::kSearchKey).
 void WriteSearchReports(const store::Store& db, const std::filesystem::path& dir) {
   const Json identity = Json::parse(*db.Meta(pipeline::kSearchKey));
   const std::optional<std::string> ended = db.Meta(pipeline::kSearchResultKey);
-  const std::vector<Json> candidates = StoredCandidates(db);
+  const std::vector<Json> candidates = StoredRecords(db, pipeline::CandidateKey);
+  const std::vector<Json> compared = StoredRecords(db, pipeline::CompareKey);
   WriteFileAtomically(dir / "optimize.csv", SearchCsv(identity, candidates));
   // A search stopped before its end has no result yet.
   const Json result = ended ? Json::parse(*ended) : Json();
@@ -128,9 +187,17 @@ void WriteSearchReports(const store::Store& db, const std::filesystem::path& dir
   Json report = {{"search", identity},
                  {"result", result},
                  {"best", best.is_null() ? Json() : candidates.at(best.get<std::size_t>())},
+                 {"compared", compared},
                  {"candidates", candidates}};
   std::filesystem::create_directories(dir / "plots");
   DrawConvergence(identity, candidates, dir / "plots" / "convergence.png");
+  if (!best.is_null() && !compared.empty()) {
+    std::vector<std::pair<std::string, Json>> rows = {
+        {report["best"].at("name"), report["best"].at("indices")}};
+    for (const Json& c : compared) rows.emplace_back(c.at("name"), c.at("indices"));
+    WriteFileAtomically(dir / "compare.csv", CompareCsv(rows));
+    DrawComparison(identity, rows, dir / "plots" / "compare.png");
+  }
   WriteFileAtomically(dir / "report.json", report.dump(2) + "\n");
 }
 

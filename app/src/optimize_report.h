@@ -14,7 +14,9 @@ bool HoldsSearch(const store::Store& db);
 
 /// Writes DIR/optimize.csv (one row per candidate: its parameters, indices, Q, objective and
 /// the best so far), DIR/report.json (the search, how it ended, the best candidate and every
-/// candidate) and DIR/plots/convergence.png (Q per evaluation and the best so far).
+/// candidate, and the compared grippers) and DIR/plots/convergence.png (Q per evaluation
+/// and the best so far); with compared grippers, DIR/compare.csv and DIR/plots/compare.png
+/// (their indices and Q beside the best design's).
 void WriteSearchReports(const store::Store& db, const std::filesystem::path& dir);
 
 }  // namespace ge::app

@@ -4,6 +4,7 @@
 #include <array>
 #include <map>
 
+#include "ge/core/gripper_file.h"
 #include "study_input.h"
 #include "yaml_input.h"
 
@@ -161,13 +162,17 @@ DesignSpace LoadDesignSpace(const std::string& path) {
   const std::int64_t budget = in.Integer("budget", space.budget);
   in.Require(budget >= 1 && budget <= 1'000'000, "budget", "be between 1 and 1000000");
   space.budget = static_cast<int>(budget);
+  if (in.Has("compare")) {
+    internal::ReadFiles<GripperDesign>(
+        in, "compare", "a space's compare list", LoadGripperFile,
+        [](const GripperDesign& g) { return g.name; }, &space.compare_files, &space.compare);
+  }
   in.Finish();
   return space;
 }
 
 std::vector<double> ParameterValues(const GripperDesign& g, const DesignSpace& space) {
-  // Only read through the table's mutable accessors.
-  GripperDesign& read = const_cast<GripperDesign&>(g);
+  GripperDesign read = g;  // the table's accessors are mutable
   std::vector<double> x;
   for (const SpaceParameter& p : space.parameters) {
     x.push_back(GripperParameterNamed(p.name).of(read));

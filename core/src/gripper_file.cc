@@ -179,6 +179,8 @@ std::string JawProblem(const JawParams& jaw) {
 // The shortest decimal for which the loader's to_si * d is `si` exactly, or nullopt when no
 // double d gives it (rounding the product skips some doubles).
 std::optional<std::string> ExactDecimal(double si, double to_si) {
+  // The search below would take a denormal that the product rounds to zero, "-1e-323".
+  if (si == 0) return std::string("0");
   // Every d whose product rounds to si lies within two steps of the quotient.
   double d = std::nextafter(std::nextafter(si / to_si, -INFINITY), -INFINITY);
   std::optional<std::string> best;

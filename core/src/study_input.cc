@@ -1,6 +1,9 @@
 #include "study_input.h"
 
+#include <glob.h>
+
 #include <algorithm>
+#include <filesystem>
 
 #include "ge/core/sampling_params.h"
 
@@ -41,6 +44,32 @@ std::vector<std::uint64_t> ReadSeeds(MapReader& in) {
     seeds.push_back(static_cast<std::uint64_t>(seed));
   }
   return seeds;
+}
+
+std::vector<std::string> Expand(const std::string& file, const YAML::Node& entry,
+                                const std::string& where) {
+  if (!entry.IsScalar()) ThrowInputError(LocationOf(file, entry), where + " must be a file path");
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  const std::string pattern = (dir / entry.Scalar()).lexically_normal().string();
+  if (pattern.find_first_of("*?[") == std::string::npos) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(pattern, ec)) {
+      ThrowInputError(LocationOf(file, entry), where + " (" + entry.Scalar() +
+                                                   ") must name an existing file (looked for " +
+                                                   pattern + ")");
+    }
+    return {pattern};
+  }
+  glob_t matches{};
+  const int rc = glob(pattern.c_str(), 0, nullptr, &matches);
+  std::vector<std::string> files(matches.gl_pathv, matches.gl_pathv + matches.gl_pathc);
+  globfree(&matches);
+  if (rc != 0 || files.empty()) {
+    ThrowInputError(LocationOf(file, entry), where + " (" + entry.Scalar() +
+                                                 ") matches no file (looked for " + pattern + ")");
+  }
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 }  // namespace ge::internal

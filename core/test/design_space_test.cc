@@ -107,6 +107,9 @@ TEST_F(DesignSpaceTest, TheReferenceSpaceLoads) {
   EXPECT_EQ(space.samples, 300);
   EXPECT_THAT(space.seeds, ElementsAre(1u, 2u, 3u));
   EXPECT_EQ(space.budget, 60);
+  ASSERT_EQ(space.compare.size(), 7u);
+  EXPECT_EQ(space.compare[0].name, "a_standard");
+  EXPECT_EQ(space.compare[6].name, "g_clumsy");
 }
 
 TEST_F(DesignSpaceTest, ParameterValuesOfTheStandardGripper) {
@@ -200,7 +203,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpace{"parameters: {friction: {min: 0.2, max: 0.8}}\nbudget: 0\n",
                  "2:9: budget (0) must be between 1 and 1000000"},
         BadSpace{"parameters: {friction: {min: 0.2, max: 0.8}}\nbudgte: 5\n",
-                 "2:1: unknown key budgte (did you mean budget?)"}));
+                 "2:1: unknown key budgte (did you mean budget?)"},
+        BadSpace{"parameters: {friction: {min: 0.2, max: 0.8}}\ncompare: [none.yaml]\n",
+                 "2:11: compare[0] (none.yaml) must name an existing file"},
+        // Block style, so that the column does not depend on where the sources are.
+        BadSpace{"parameters: {friction: {min: 0.2, max: 0.8}}\ncompare:\n  - " GE_SOURCE_DIR
+                 "/data/grippers/a_standard.yaml\n  - " GE_SOURCE_DIR
+                 "/data/grippers/a_standard.yaml\n",
+                 "4:5: compare[1]: " GE_SOURCE_DIR
+                 "/data/grippers/a_standard.yaml is named 'a_standard', like an earlier entry; "
+                 "names must be unique in a space's compare list"}));
 
 }  // namespace
 }  // namespace ge

@@ -219,6 +219,17 @@ TEST(GripperFileTextTest, EveryReferenceGripperReadsBackTheSame) {
   }
 }
 
+// A search that drives a chamfer's depth to its bound of 0 while its angle stays: the zero
+// is written as 0, which the loader takes (it once came out as the denormal -1e-323).
+TEST(GripperFileTextTest, AZeroIsWrittenAsZero) {
+  testing::TempDir dir;
+  GripperDesign g = LoadGripperFile(std::string(GE_SOURCE_DIR) + "/data/grippers/a_standard.yaml");
+  g.jaw.chamfer_angle = 20 * M_PI / 180;
+  const std::string text = GripperFileText(g);
+  EXPECT_THAT(text, HasSubstr("chamfer: {depth_mm: 0, angle_deg: 20}"));
+  ExpectSameDesign(LoadGripperFile(dir.Write("zero.yaml", text)), g);
+}
+
 // The default volume limit, 200e-6 m^3, is not the double that `200` reads as (200 * 1e-6),
 // so it is written as the decimal that reads back to it.
 TEST(GripperFileTextTest, WritesMillimetresAndDegrees) {

@@ -17,3 +17,4 @@ constraints: {stress: 0.5}  # a jaw that takes more than half its stress limit i
 samples: 300
 seeds: 3
 budget: 60
+compare: [../grippers/*.yaml]  # the seven reference jaws, on the same seeds, after the search

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <nlopt.hpp>
+#include <tuple>
 #include <utility>
 
 #include "ge/core/error.h"
@@ -111,6 +112,9 @@ Json SearchIdentity(const TaskSpec& task, const GripperDesign& start, const Desi
                    {"seeds", space.seeds},
                    {"algorithm", space.algorithm},
                    {"seed", seed}};
+  Json compare = Json::array();
+  for (const GripperDesign& g : space.compare) compare.push_back(g.name);
+  identity["compare"] = compare;
   identity.update(ScoringSettingsJson(task));
   return identity;
 }
@@ -143,7 +147,7 @@ class Search {
       const Json settings = Json::parse(r.info.settings_json);
       const auto it = settings.find("optimize");
       if (it == settings.end()) continue;
-      stored_[{it->at("candidate").get<int>(), r.info.seed}] = std::move(r);
+      stored_[{it->at("id").get<std::string>(), r.info.seed}] = std::move(r);
     }
   }
 
@@ -171,6 +175,23 @@ class Search {
     return c.objective;
   }
 
+  // Evaluates each of the space's compare grippers on the same seeds, into the result.
+  void Compare() {
+    for (const GripperDesign& g : space_.compare) {
+      Compared c;
+      c.name = g.name;
+      std::tie(c.indices, c.quality) =
+          EvaluateOnSeeds(g, {{"id", "compare " + g.name}}, &c.resumed);
+      if (stopped_) return;
+      if (store_) {
+        store_->SetMeta(
+            CompareKey(static_cast<int>(result_.compared.size())),
+            Json{{"name", c.name}, {"indices", IndicesJson(c.indices, c.quality)}}.dump());
+      }
+      result_.compared.push_back(c);
+    }
+  }
+
   bool stopped() const { return stopped_; }
   OptimizeResult& result() { return result_; }
 
@@ -183,46 +204,50 @@ class Search {
     c->indices.volume = jaw.volume_index;
     Score(c, true);
     if (!c->violated.empty()) return;
+    const Json id = {{"id", "candidate " + std::to_string(c->index)}, {"x", c->x}};
+    std::tie(c->indices, c->quality) = EvaluateOnSeeds(c->design, id, &c->resumed);
+  }
+
+  // The indices of `design` on every seed, their means, and the mean Q (an undefined one as
+  // 0). `id` tells its runs from the others' in the store, and must match a stored run's.
+  std::pair<metrics::QualityIndices, std::optional<double>> EvaluateOnSeeds(
+      const GripperDesign& design, const Json& id, int* resumed) {
     std::vector<metrics::QualityIndices> seeds;
     double q_sum = 0;
     for (std::uint64_t seed : space_.seeds) {
-      const auto [indices, quality] = EvaluateSeed(c, seed);
-      if (stopped_) return;
+      const auto [indices, quality] = EvaluateSeed(design, id, seed, resumed);
+      if (stopped_) return {};
       seeds.push_back(indices);
       q_sum += quality.value_or(0);
     }
-    c->indices = MeanIndices(seeds);
-    c->quality = q_sum / static_cast<double>(space_.seeds.size());
+    return {MeanIndices(seeds), q_sum / static_cast<double>(space_.seeds.size())};
   }
 
-  std::pair<metrics::QualityIndices, std::optional<double>> EvaluateSeed(Candidate* c,
-                                                                         std::uint64_t seed) {
-    Json settings = {{"optimize", {{"candidate", c->index}, {"x", c->x}}},
-                     {"task_file", task_.source},
-                     {"seed", seed}};
+  std::pair<metrics::QualityIndices, std::optional<double>> EvaluateSeed(
+      const GripperDesign& design, const Json& id, std::uint64_t seed, int* resumed) {
+    Json settings = {{"optimize", id}, {"task_file", task_.source}, {"seed", seed}};
     settings.update(GraspSettingsJson(task_));
     settings["simulation"] = SimulationJson(task_.simulation, EvaluationOptions().wrench);
     settings.update(ScoringSettingsJson(task_));
     std::optional<std::int64_t> run;
     if (store_) {
-      const auto it = stored_.find({c->index, seed});
+      const auto it = stored_.find({id.at("id").get<std::string>(), seed});
       if (it != stored_.end()) {
         const store::RunRecord& r = it->second;
-        const Json stored = Json::parse(r.info.settings_json);
-        if (stored.at("optimize").at("x").get<std::vector<double>>() != c->x) {
+        if (Json::parse(r.info.settings_json).at("optimize") != id) {
           ThrowInputError({store_->path()},
-                          "run " + std::to_string(r.id) + " evaluated candidate " +
-                              std::to_string(c->index) +
-                              " with other parameters: the store holds another search (other "
-                              "task, start, space or build); give this one its own --out folder");
+                          "run " + std::to_string(r.id) + " evaluated " +
+                              id.at("id").get<std::string>() +
+                              " otherwise: the store holds another search (other task, start, "
+                              "space or build); give this one its own --out folder");
         }
         if (r.status == store::RunStatus::kComplete) {
-          ++c->resumed;
+          ++*resumed;
           return StoredIndices(Json::parse(r.summary_json));
         }
         run = r.id;
       } else {
-        run = store_->BeginRun({"study", task_.name, c->design.name, seed, settings.dump()});
+        run = store_->BeginRun({"study", task_.name, design.name, seed, settings.dump()});
       }
     }
     EvaluationOptions eval;
@@ -230,7 +255,7 @@ class Search {
     eval.threads = options_.threads;
     eval.cache_dir = options_.cache_dir;
     eval.stop = options_.stop;
-    const Evaluation e = pipeline::Evaluate(task_, c->design, eval, store_, run.value_or(0));
+    const Evaluation e = pipeline::Evaluate(task_, design, eval, store_, run.value_or(0));
     if (!e.complete) {
       stopped_ = true;
       return {};
@@ -267,7 +292,7 @@ class Search {
   const DesignSpace& space_;
   const OptimizeOptions& options_;
   store::Store* store_;
-  std::map<std::pair<int, std::uint64_t>, store::RunRecord> stored_;
+  std::map<std::pair<std::string, std::uint64_t>, store::RunRecord> stored_;  // by (id, seed)
   OptimizeResult result_;
   bool stopped_{false};
 };
@@ -276,11 +301,18 @@ class Search {
 
 std::string CandidateKey(int index) { return "optimize/candidate/" + std::to_string(index); }
 
+std::string CompareKey(int index) { return "optimize/compare/" + std::to_string(index); }
+
 nlohmann::ordered_json CandidateJson(const Candidate& c) {
-  return {{"index", c.index},         {"x", c.x},
-          {"feasible", c.Feasible()}, {"problem", c.problem},
-          {"violated", c.violated},   {"indices", IndicesJson(c.indices, c.quality)},
-          {"objective", c.objective}, {"resumed", c.resumed}};
+  return {{"index", c.index},
+          {"name", c.design.name},
+          {"x", c.x},
+          {"feasible", c.Feasible()},
+          {"problem", c.problem},
+          {"violated", c.violated},
+          {"indices", IndicesJson(c.indices, c.quality)},
+          {"objective", c.objective},
+          {"resumed", c.resumed}};
 }
 
 OptimizeResult Optimize(const TaskSpec& given, const GripperDesign& start, const DesignSpace& space,
@@ -318,14 +350,16 @@ OptimizeResult Optimize(const TaskSpec& given, const GripperDesign& start, const
         }
       },
       &callback);
-  // The start, clamped into the box; the local methods' first step a tenth of each range.
+  // The start, clamped into the box; the local methods' first steps a quarter of each
+  // range: Q is noisy at small steps (another design samples other grasps), and a small first
+  // step keeps a local method near its start.
   std::vector<double> u;
   const std::vector<double> x0 = ParameterValues(start, space);
   for (std::size_t i = 0; i < n; ++i) {
     const SpaceParameter& p = space.parameters[i];
     u.push_back(std::clamp((x0[i] - p.lower) / (p.upper - p.lower), 0.0, 1.0));
   }
-  opt.set_initial_step(std::vector<double>(n, 0.1));
+  opt.set_initial_step(std::vector<double>(n, 0.25));
   nlopt::srand(options.seed);  // CRS draws its population; the others draw nothing
 
   OptimizeResult& result = search.result();
@@ -339,6 +373,10 @@ OptimizeResult Optimize(const TaskSpec& given, const GripperDesign& start, const
   } catch (const nlopt::roundoff_limited&) {
     result.ended = "converged as far as rounding allows";
     result.complete = true;
+  }
+  if (result.complete) {
+    search.Compare();
+    result.complete = !search.stopped();
   }
   if (store) {
     store->SetMeta(kSearchResultKey, Json{{"ended", result.ended},

@@ -49,6 +49,10 @@ struct DesignSpace {
   std::vector<std::uint64_t> seeds{1};       // `seeds:` a count k (seeds 1..k) or a list
   std::string algorithm{"bobyqa"};           // `algorithm:` bobyqa|neldermead|cobyla|direct|crs
   int budget{150};                           // `budget:` evaluations, 1..1000000
+  /// `compare:` grippers (files or globs, relative to the space file) evaluated on the same
+  /// seeds once the search ends, so that the best design is seen against them.
+  std::vector<std::string> compare_files;
+  std::vector<GripperDesign> compare;  // names unique
 };
 
 /// Loads a space file; throws InputError naming the file, the line and the reason.

@@ -40,6 +40,14 @@ struct Candidate {
   bool Feasible() const { return problem.empty() && violated.empty(); }
 };
 
+/// A gripper of the space's compare list, on the same seeds once the search has ended.
+struct Compared {
+  std::string name;
+  metrics::QualityIndices indices;  // as a candidate's: means over the seeds
+  std::optional<double> quality;
+  int resumed{0};
+};
+
 struct OptimizeOptions {
   int threads{1};
   std::string cache_dir;                   // convex decompositions; "" for none
@@ -51,17 +59,21 @@ struct OptimizeOptions {
 struct OptimizeResult {
   std::vector<Candidate> candidates;
   std::optional<int> best;  // the feasible candidate with the highest objective
+  std::vector<Compared> compared;  // the space's compare grippers, in its order
   bool complete{false};     // false when stopped: a rerun goes on from the store
   std::string ended;        // why the search ended
 };
 
 /// The store's meta keys of a search: what it is (the task, start, space and seed; a rerun
-/// must match), each candidate as CandidateJson, and how it ended.
+/// must match), each candidate as CandidateJson, each compared gripper ({name, indices})
+/// and how it ended.
 inline constexpr std::string_view kSearchKey{"optimize"};
 inline constexpr std::string_view kSearchResultKey{"optimize/result"};
 std::string CandidateKey(int index);
+std::string CompareKey(int index);
 
-/// {index, x, feasible, problem, violated, indices (IndicesJson, with Q), objective, resumed}.
+/// {index, name, x, feasible, problem, violated, indices (IndicesJson, with Q), objective,
+/// resumed}.
 nlohmann::ordered_json CandidateJson(const Candidate& c);
 
 /// Searches `space` from `start` on `task` (with the space's N and seeds applied). Each
