@@ -189,7 +189,9 @@ std::optional<std::string> ExactDecimal(double si, double to_si) {
     if (to_si * d != si) continue;
     for (int digits = 1; digits < best_digits; ++digits) {
       char text[32];
-      std::snprintf(text, sizeof(text), "%.*g", digits, d);
+      const std::to_chars_result rounded_end =
+          std::to_chars(text, text + sizeof(text) - 1, d, std::chars_format::general, digits);
+      *rounded_end.ptr = '\0';
       const double rounded = std::strtod(text, nullptr);
       if (to_si * rounded != si) continue;
       // The same value in its shortest spelling: 100 rather than 1e+02.
