@@ -31,10 +31,20 @@ const std::string kSpace =
     "budget: 6\n"
     "compare: [" GE_SOURCE_DIR "/data/grippers/c_flat.yaml]\n";
 
-std::string Args(const std::string& space, const std::string& out) {
-  return "optimize --task data/tasks/table_cylinders.yaml --start data/grippers/a_standard.yaml "
-         "--space " +
-         space + " --out " + out;
+// The table's cylinder alone, with 10 perturbed copies instead of 50: the search, not the
+// indices, is under test, and this keeps it quick under the sanitizers.
+const std::string kTask =
+    "name: lone_cylinder\n"
+    "object: " GE_SOURCE_DIR
+    "/data/objects/cylinder.yaml\n"
+    "environment: {planes: [{normal: [0, 0, 1], offset: 0}]}\n"
+    "approach: {direction: [0, 0, -1], cone_deg: 45}\n"
+    "robustness: {n: 10}\n"
+    "seed: 1\n";
+
+std::string Args(const testing::TempDir& dir, const std::string& space, const std::string& out) {
+  return "optimize --task " + dir.Write("task.yaml", kTask) +
+         " --start data/grippers/a_standard.yaml --space " + space + " --out " + out;
 }
 
 // Complete runs in the store so far (0 while it does not exist yet).
@@ -54,7 +64,7 @@ TEST(OptimizeKilled, ARerunEndsWithTheDesignOfAnUninterruptedSearch) {
   testing::TempDir dir;
   const std::string space = dir.Write("space.yaml", kSpace);
   const testing::RunResult whole =
-      testing::RunTool(Args(space, dir.Path("whole")) + " --threads 2");
+      testing::RunTool(Args(dir, space, dir.Path("whole")) + " --threads 2");
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
   EXPECT_NE(whole.output.find("the budget was spent after 6 evaluations"), std::string::npos)
       << whole.output;
@@ -78,7 +88,8 @@ TEST(OptimizeKilled, ARerunEndsWithTheDesignOfAnUninterruptedSearch) {
 
   // One thread, killed once some candidates are in and before the last.
   const std::string killed = dir.Path("killed");
-  const pid_t victim = testing::StartTool(Args(space, killed) + " --threads 1", dir.Path("k.log"));
+  const pid_t victim =
+      testing::StartTool(Args(dir, space, killed) + " --threads 1", dir.Path("k.log"));
   bool caught = false;
   for (int i = 0; i < 2400 && !caught; ++i) {
     if (waitpid(victim, nullptr, WNOHANG) == victim) break;
@@ -90,7 +101,7 @@ TEST(OptimizeKilled, ARerunEndsWithTheDesignOfAnUninterruptedSearch) {
   ASSERT_EQ(testing::ExitCode(victim), -SIGKILL);
   ASSERT_FALSE(fs::exists(killed + "/best.yaml"));
 
-  const testing::RunResult resumed = testing::RunTool(Args(space, killed) + " --threads 2");
+  const testing::RunResult resumed = testing::RunTool(Args(dir, space, killed) + " --threads 2");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("(stored)"), std::string::npos) << resumed.output;
   EXPECT_EQ(ReadFile(killed + "/best.yaml"), ReadFile(dir.Path("whole/best.yaml")));
@@ -108,7 +119,7 @@ class OptimizeBadSpace : public ::testing::TestWithParam<BadSpace> {};
 TEST_P(OptimizeBadSpace, ExitsTwoNamingTheFileAndTheLine) {
   testing::TempDir dir;
   const std::string space = dir.Write("space.yaml", GetParam().body);
-  const testing::RunResult r = testing::RunTool(Args(space, dir.Path("out")));
+  const testing::RunResult r = testing::RunTool(Args(dir, space, dir.Path("out")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(space + ":"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(GetParam().message), std::string::npos) << r.output;
