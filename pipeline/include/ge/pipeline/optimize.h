@@ -58,10 +58,10 @@ struct OptimizeOptions {
 
 struct OptimizeResult {
   std::vector<Candidate> candidates;
-  std::optional<int> best;  // the feasible candidate with the highest objective
+  std::optional<int> best;         // the feasible candidate with the highest objective
   std::vector<Compared> compared;  // the space's compare grippers, in its order
-  bool complete{false};     // false when stopped: a rerun goes on from the store
-  std::string ended;        // why the search ended
+  bool complete{false};            // false when stopped: a rerun goes on from the store
+  std::string ended;               // why the search ended
 };
 
 /// The store's meta keys of a search: what it is (the task, start, space and seed; a rerun
