@@ -1,6 +1,7 @@
 // `gripper-eval optimize`: the best parametric jaw for a task, searched with NLopt from a
 // start design over a design space; resumable, with the jaw to print at the end.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>

@@ -7,6 +7,7 @@
 
 #include "chart.h"
 #include "ge/core/error.h"
+#include "ge/metrics/combined_quality.h"
 #include "ge/pipeline/optimize.h"
 #include "output.h"
 #include "run_report.h"
@@ -15,9 +16,6 @@ namespace ge::app {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-constexpr const char* kIndexNames[] = {"success",    "coverage",  "wrench", "wrench_top20",
-                                       "robustness", "alignment", "stress", "volume"};
 
 // Every record the store holds under key(0), key(1), … in order.
 std::vector<Json> StoredRecords(const store::Store& db, std::string (*key)(int)) {
@@ -41,7 +39,7 @@ std::string SearchCsv(const Json& identity, const std::vector<Json>& candidates)
   std::string csv = "evaluation";
   for (const Json& p : identity.at("parameters")) csv += "," + p.at("name").get<std::string>();
   csv += ",feasible,objective,Q";
-  for (const char* name : kIndexNames) csv += std::string(",") + name;
+  for (const auto& f : metrics::kQualityIndexFields) csv += std::string(",") + f.name;
   csv += ",best_so_far,why_infeasible\n";
   std::optional<double> best;
   for (const Json& c : candidates) {
@@ -52,7 +50,8 @@ std::string SearchCsv(const Json& identity, const std::vector<Json>& candidates)
     if (feasible) best = std::max(best.value_or(objective), objective);
     csv += std::string(",") + (feasible ? "1" : "0") + "," + CsvNumber(objective) + "," +
            Cell(c.at("indices").at("Q"));
-    for (const char* name : kIndexNames) csv += "," + Cell(c.at("indices").at(name));
+    for (const auto& f : metrics::kQualityIndexFields)
+      csv += "," + Cell(c.at("indices").at(f.name));
     std::string why = c.at("problem").get<std::string>();
     for (const Json& v : c.at("violated")) why += (why.empty() ? "" : "; ") + v.get<std::string>();
     csv += "," + (best ? CsvNumber(*best) : std::string()) + "," + TextCell(why) + "\n";
@@ -63,11 +62,11 @@ std::string SearchCsv(const Json& identity, const std::vector<Json>& candidates)
 // The indices of each design (the best first, then the compared grippers), and Q.
 std::string CompareCsv(const std::vector<std::pair<std::string, Json>>& rows) {
   std::string csv = "gripper,Q";
-  for (const char* name : kIndexNames) csv += std::string(",") + name;
+  for (const auto& f : metrics::kQualityIndexFields) csv += std::string(",") + f.name;
   csv += "\n";
   for (const auto& [name, indices] : rows) {
     csv += name + "," + Cell(indices.at("Q"));
-    for (const char* index : kIndexNames) csv += "," + Cell(indices.at(index));
+    for (const auto& f : metrics::kQualityIndexFields) csv += "," + Cell(indices.at(f.name));
     csv += "\n";
   }
   return csv;

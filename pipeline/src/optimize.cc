@@ -45,19 +45,10 @@ std::string Ended(nlopt::result r) {
   }
 }
 
-// The index of `x` a constraint or the space names.
+// The index of `x` a constraint names.
 std::optional<double> IndexNamed(const metrics::QualityIndices& x, const std::string& name) {
-  const std::pair<const char*, std::optional<double> metrics::QualityIndices::*> kIndices[] = {
-      {"success", &metrics::QualityIndices::success},
-      {"coverage", &metrics::QualityIndices::coverage},
-      {"wrench", &metrics::QualityIndices::wrench},
-      {"wrench_top20", &metrics::QualityIndices::wrench_top20},
-      {"robustness", &metrics::QualityIndices::robustness},
-      {"alignment", &metrics::QualityIndices::alignment},
-      {"stress", &metrics::QualityIndices::stress},
-      {"volume", &metrics::QualityIndices::volume}};
-  for (const auto& [key, member] : kIndices) {
-    if (name == key) return x.*member;
+  for (const metrics::QualityIndexField& f : metrics::kQualityIndexFields) {
+    if (name == f.name) return x.*f.member;
   }
   GE_DEMAND(false && "an index the space file allows");
   return std::nullopt;
@@ -70,27 +61,26 @@ std::pair<metrics::QualityIndices, std::optional<double>> StoredIndices(const Js
     const Json& v = j.at(key);
     return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
   };
-  return {{number("success"), number("coverage"), number("wrench"), number("wrench_top20"),
-           number("robustness"), number("alignment"), number("stress"), number("volume")},
-          number("Q")};
+  metrics::QualityIndices x;
+  for (const metrics::QualityIndexField& f : metrics::kQualityIndexFields) {
+    x.*f.member = number(f.name);
+  }
+  return {x, number("Q")};
 }
 
 // The mean of each index over the seeds where it is defined.
 metrics::QualityIndices MeanIndices(const std::vector<metrics::QualityIndices>& seeds) {
   metrics::QualityIndices mean;
-  for (auto member : {&metrics::QualityIndices::success, &metrics::QualityIndices::coverage,
-                      &metrics::QualityIndices::wrench, &metrics::QualityIndices::wrench_top20,
-                      &metrics::QualityIndices::robustness, &metrics::QualityIndices::alignment,
-                      &metrics::QualityIndices::stress, &metrics::QualityIndices::volume}) {
+  for (const metrics::QualityIndexField& f : metrics::kQualityIndexFields) {
     double sum = 0;
     int n = 0;
     for (const metrics::QualityIndices& s : seeds) {
-      if (s.*member) {
-        sum += *(s.*member);
+      if (s.*f.member) {
+        sum += *(s.*f.member);
         ++n;
       }
     }
-    if (n > 0) mean.*member = sum / n;
+    if (n > 0) mean.*f.member = sum / n;
   }
   return mean;
 }

@@ -135,15 +135,12 @@ nlohmann::ordered_json IndicesJson(const metrics::QualityIndices& x,
   const auto or_null = [](const std::optional<double>& v) {
     return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
   };
-  return {{"success", or_null(x.success)},
-          {"coverage", or_null(x.coverage)},
-          {"wrench", or_null(x.wrench)},
-          {"wrench_top20", or_null(x.wrench_top20)},
-          {"robustness", or_null(x.robustness)},
-          {"alignment", or_null(x.alignment)},
-          {"stress", or_null(x.stress)},
-          {"volume", or_null(x.volume)},
-          {"Q", or_null(quality)}};
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const metrics::QualityIndexField& f : metrics::kQualityIndexFields) {
+    j[f.name] = or_null(x.*f.member);
+  }
+  j["Q"] = or_null(quality);
+  return j;
 }
 
 metrics::QualityIndices IndicesOf(const Evaluation& e) {

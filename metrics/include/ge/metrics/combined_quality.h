@@ -2,6 +2,7 @@
 
 // Q: one figure of merit over chosen quality indices, for ranking and optimising designs.
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -38,6 +39,23 @@ struct QualityIndices {
   std::optional<double> success, coverage, wrench, wrench_top20, robustness, alignment, stress,
       volume;
 };
+
+/// Each index of QualityIndices by the name the weights, the reports and the space file's
+/// constraints give it, in the reports' column order.
+struct QualityIndexField {
+  const char* name;
+  std::optional<double> QualityIndices::*member;
+};
+inline constexpr std::array<QualityIndexField, 8> kQualityIndexFields{{
+    {"success", &QualityIndices::success},
+    {"coverage", &QualityIndices::coverage},
+    {"wrench", &QualityIndices::wrench},
+    {"wrench_top20", &QualityIndices::wrench_top20},
+    {"robustness", &QualityIndices::robustness},
+    {"alignment", &QualityIndices::alignment},
+    {"stress", &QualityIndices::stress},
+    {"volume", &QualityIndices::volume},
+}};
 
 /// Q by a task's `quality:` section: W and W20 against its wrench_full, C clipped at 1 (the
 /// two filtered databases can put it above), the others as they are.
