@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "ge/core/error.h"
+#include "ge/pipeline/run_json.h"
 
 namespace ge::app {
 namespace {
@@ -27,13 +28,11 @@ RunRow MakeRunRow(const std::string& task, const std::string& gripper, std::uint
     row.stress_index = jaw->at("stress_index").get<double>();
     row.volume_index = jaw->at("volume_index").get<double>();
   }
-  const auto number = [](const nlohmann::ordered_json& x) {
-    return x.is_number() ? std::optional<double>(x.get<double>()) : std::nullopt;
-  };
-  if (const auto x = summary.find("indices"); x != summary.end()) {
-    row.metrics.R = number(x->at("robustness"));
-    row.metrics.A = number(x->at("alignment"));
-    row.metrics.Q = number(x->at("Q"));
+  if (const auto stored = summary.find("indices"); stored != summary.end()) {
+    const auto [indices, quality] = pipeline::IndicesFromJson(*stored);
+    row.metrics.R = indices.robustness;
+    row.metrics.A = indices.alignment;
+    row.metrics.Q = quality;
   }
   for (const auto& [name, value] : summary.at("counts").items()) {
     if (value.is_number_integer()) row.counts.emplace_back(name, value.get<std::int64_t>());

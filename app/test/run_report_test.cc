@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ge/pipeline/run_json.h"
+
 namespace ge::app {
 namespace {
 
@@ -23,7 +25,9 @@ RunRow BeltRow(std::uint64_t seed, std::optional<double> s) {
       {"counts", {{"draws", 40}, {"sampler_exhausted", true}, {"filtered_targets", 7}}}};
   if (seed == 3) {
     summary["jaw"] = {{"stress_mpa", 2.4}, {"stress_index", 0.9}, {"volume_index", 0.5}};
-    summary["indices"] = {{"robustness", 0.75}, {"alignment", nullptr}, {"Q", 0.5}};
+    metrics::QualityIndices indices;  // as the run summary writes them
+    indices.robustness = 0.75;
+    summary["indices"] = pipeline::IndicesJson(indices, 0.5);
   }
   return MakeRunRow("belt", "a_standard", seed, m, 7, summary);
 }

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "ge/core/error.h"
+#include "ge/pipeline/run_json.h"
 #include "temp_files.h"
 
 namespace ge::app {
@@ -63,9 +64,10 @@ void AddRun(store::Store* db, const std::string& gripper, std::uint64_t seed, in
   if (bin) summary["bin"] = nlohmann::ordered_json::object();
   if (gripper == "a") {
     summary["jaw"] = {{"stress_index", 0.75}, {"volume_index", 0.25}};
-    summary["indices"] = {{"robustness", 0.25 * static_cast<double>(seed)},
-                          {"alignment", 0.5},
-                          {"Q", 0.5 * static_cast<double>(seed)}};
+    metrics::QualityIndices indices;  // as the run summary writes them
+    indices.robustness = 0.25 * static_cast<double>(seed);
+    indices.alignment = 0.5;
+    summary["indices"] = pipeline::IndicesJson(indices, 0.5 * static_cast<double>(seed));
   }
   db->FinishRun(run, summary.dump());
 }

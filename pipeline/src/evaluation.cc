@@ -192,8 +192,13 @@ std::int64_t RunCopies(const EpisodeRunner& runner, const std::vector<GraspRecor
       store ? [store, run](const std::vector<store::PerturbedEpisode>&
                                batch) { store->AppendPerturbed(run, batch); }
             : internal::EpisodeWriter<store::PerturbedEpisode>::Commit());
+  std::vector<std::int64_t> missing;
+  for (std::size_t k = 0; k < copies->size(); ++k) {
+    if (!(*copies)[k]) missing.push_back(static_cast<std::int64_t>(k));
+  }
   std::unique_ptr<sim::SimWorkspace> workspace;
-  const std::function<CopyResult(std::int64_t)> compute = [&](std::int64_t k) {
+  const std::function<CopyResult(std::int64_t)> compute = [&](std::int64_t i) {
+    const std::int64_t k = missing[static_cast<std::size_t>(i)];
     CopyResult r;
     const GraspRecord& base = bases[static_cast<std::size_t>(k) % bases.size()];
     const Eigen::Isometry3d error = Perturbation(options.seed, k, noise);
@@ -208,22 +213,16 @@ std::int64_t RunCopies(const EpisodeRunner& runner, const std::vector<GraspRecor
     r.steps = cost.steps;
     return r;
   };
-  const std::function<void(std::int64_t, const CopyResult&)> consume = [&](std::int64_t k,
+  const std::function<void(std::int64_t, const CopyResult&)> consume = [&](std::int64_t i,
                                                                            const CopyResult& r) {
+    const std::int64_t k = missing[static_cast<std::size_t>(i)];
     steps += r.steps;
-    (*copies)[k] = r.episode;
+    (*copies)[static_cast<std::size_t>(k)] = r.episode;
     writer.Add({k, r.episode});
     if (options.progress) ++options.progress->episodes_done;
   };
-  std::vector<std::int64_t> missing;
-  for (std::size_t k = 0; k < copies->size(); ++k) {
-    if (!(*copies)[k]) missing.push_back(static_cast<std::int64_t>(k));
-  }
-  ForkedFor<CopyResult>(
-      0, static_cast<std::int64_t>(missing.size()), options.threads,
-      [&](std::int64_t i) { return compute(missing[i]); },
-      [&](std::int64_t i, const CopyResult& r) { consume(missing[i], r); },
-      [&] { return (options.stop && *options.stop) || writer.failed(); });
+  ForkedFor(0, static_cast<std::int64_t>(missing.size()), options.threads, compute, consume,
+            [&] { return (options.stop && *options.stop) || writer.failed(); });
   writer.Finish();
   return steps;
 }

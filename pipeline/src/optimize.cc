@@ -54,20 +54,6 @@ std::optional<double> IndexNamed(const metrics::QualityIndices& x, const std::st
   return std::nullopt;
 }
 
-// The indices and Q a finished run recorded (RunSummaryJson's "indices").
-std::pair<metrics::QualityIndices, std::optional<double>> StoredIndices(const Json& summary) {
-  const Json& j = summary.at("indices");
-  const auto number = [&](const char* key) {
-    const Json& v = j.at(key);
-    return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
-  };
-  metrics::QualityIndices x;
-  for (const metrics::QualityIndexField& f : metrics::kQualityIndexFields) {
-    x.*f.member = number(f.name);
-  }
-  return {x, number("Q")};
-}
-
 // The mean of each index over the seeds where it is defined.
 metrics::QualityIndices MeanIndices(const std::vector<metrics::QualityIndices>& seeds) {
   metrics::QualityIndices mean;
@@ -233,7 +219,7 @@ class Search {
         }
         if (r.status == store::RunStatus::kComplete) {
           ++*resumed;
-          return StoredIndices(Json::parse(r.summary_json));
+          return IndicesFromJson(Json::parse(r.summary_json).at("indices"));
         }
         run = r.id;
       } else {

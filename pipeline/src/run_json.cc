@@ -143,6 +143,19 @@ nlohmann::ordered_json IndicesJson(const metrics::QualityIndices& x,
   return j;
 }
 
+std::pair<metrics::QualityIndices, std::optional<double>> IndicesFromJson(
+    const nlohmann::ordered_json& indices) {
+  const auto number = [&](const char* key) {
+    const nlohmann::ordered_json& v = indices.at(key);
+    return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
+  };
+  metrics::QualityIndices x;
+  for (const metrics::QualityIndexField& f : metrics::kQualityIndexFields) {
+    x.*f.member = number(f.name);
+  }
+  return {x, number("Q")};
+}
+
 metrics::QualityIndices IndicesOf(const Evaluation& e) {
   const metrics::GripperMetrics& m = e.metrics;
   return {m.success_ratio,

@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "ge/core/task_spec.h"
 #include "ge/metrics/combined_quality.h"
@@ -35,6 +37,9 @@ nlohmann::ordered_json ApproachJson(const ApproachSummary& a);
 /// alignment, stress, volume, Q}, null where undefined.
 nlohmann::ordered_json IndicesJson(const metrics::QualityIndices& x,
                                    const std::optional<double>& quality);
+/// What IndicesJson wrote, read back: the indices and Q.
+std::pair<metrics::QualityIndices, std::optional<double>> IndicesFromJson(
+    const nlohmann::ordered_json& indices);
 /// The indices of an evaluation: its metrics, its perturbed copies' and its jaw's.
 metrics::QualityIndices IndicesOf(const Evaluation& e);
 /// What a finished evaluation found beyond its stored rows (the store's run summary), Q
