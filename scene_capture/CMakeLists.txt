@@ -7,13 +7,14 @@ add_library(ge_scene_capture
   src/part_removal.cc
   src/capture.cc
   src/scene_map.cc
+  src/locate.cc
   src/resolve_map.cc)
 add_library(ge::scene_capture ALIAS ge_scene_capture)
 target_include_directories(ge_scene_capture PUBLIC include PRIVATE src)
 target_include_directories(ge_scene_capture SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ge_scene_capture PUBLIC ge::core
   PRIVATE ge::collision octomap pcl_common pcl_io pcl_filters pcl_sample_consensus
-          pcl_segmentation opencv_core opencv_imgcodecs)
+          pcl_segmentation pcl_search pcl_kdtree opencv_core opencv_imgcodecs)
 
 ge_add_test(ge_scene_capture_test
   test/test_scenes.cc
@@ -22,7 +23,8 @@ ge_add_test(ge_scene_capture_test
   test/depth_round_trip_test.cc
   test/part_removal_test.cc
   test/scene_map_test.cc
-  test/resolve_map_test.cc)
+  test/resolve_map_test.cc
+  test/locate_test.cc)
 if(GE_BUILD_TESTS)
   target_include_directories(ge_scene_capture_test PRIVATE src test)
   target_include_directories(ge_scene_capture_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

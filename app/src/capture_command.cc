@@ -7,6 +7,7 @@
 #include "ge/core/error.h"
 #include "ge/core/geometry.h"
 #include "ge/scene_capture/scene_capture.h"
+#include "run_options.h"
 
 namespace ge::app {
 namespace {
@@ -103,12 +104,18 @@ void PrintReport(const CaptureSettings& s, const scene::CaptureReport& r) {
 
 void RunCapture(const CaptureOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const TaskSpec task = LoadTaskFile(options.task);
+  TaskSpec task = SingleRecording(LoadTaskFile(options.task));
   const CaptureSettings settings = SettingsFor(options, task);
   const scene::Scan scan = scene::ReadScan(settings);
   std::printf("capture of %s for task %s\n", scan.source.c_str(), task.name.c_str());
+  scene::LevelledScan levelled = scene::CleanAndLevel(scan, settings);
+  if (task.locate) {
+    scene::PlaceLocatedParts(scene::LocateParts(*task.locate, task.object.mesh, &levelled), &task);
+    PrintLocated(task.located);
+  }
   scene::CaptureReport report;
-  const scene::SceneMap map = scene::Capture(scan, settings, scene::TaskParts(task), &report);
+  const scene::SceneMap map =
+      scene::Capture(std::move(levelled), settings, scene::TaskParts(task), &report);
   PrintReport(settings, report);
   map.Save(options.out);
   const double seconds =

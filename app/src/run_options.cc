@@ -1,5 +1,6 @@
 #include "run_options.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "ge/core/content_cache.h"
@@ -36,13 +37,36 @@ std::uint64_t RunOptions::Seed(const TaskSpec& t) const {
 int RunOptions::Threads() const { return threads > 0 ? threads : HardwareThreads(); }
 
 TaskSpec RunOptions::LoadTask() const {
-  TaskSpec t = LoadTaskFile(task);
+  TaskSpec t = SingleRecording(LoadTaskFile(task));
   if (samples > 0) t.sampling.n = samples;
   ResolveTaskMap(&t);
   return t;
 }
 
-void ResolveTaskMap(TaskSpec* task) { scene::ResolveMap(task, DefaultCacheDir()); }
+void ResolveTaskMap(TaskSpec* task) {
+  scene::ResolveMap(task, DefaultCacheDir());
+  if (task->located.empty()) return;
+  std::printf("%s:\n", task->name.c_str());
+  PrintLocated(task->located);
+}
+
+void PrintLocated(const std::vector<LocatedPart>& located) {
+  for (std::size_t i = 0; i < located.size(); ++i) {
+    const LocatedPart& p = located[i];
+    const Eigen::Vector3d t = 1e3 * p.X_WO.translation();
+    const Eigen::Vector3d x = p.X_WO.linear().col(0);
+    std::printf("located %s %s at (%.0f, %.0f, %.0f) mm, yaw %.1f deg", i ? "neighbour" : "target",
+                p.shape.c_str(), t.x(), t.y(), t.z(), std::atan2(x.y(), x.x()) * 180 / M_PI);
+    if (p.shape == "box") {
+      std::printf(": %.0f x %.0f x %.0f mm from %lld points, RMS %.1f mm\n", 1e3 * p.size.x(),
+                  1e3 * p.size.y(), 1e3 * p.size.z(), static_cast<long long>(p.points),
+                  1e3 * p.rms);
+    } else {
+      std::printf(": %lld inliers, RMS %.1f mm, fitness %.2f\n", static_cast<long long>(p.points),
+                  1e3 * p.rms, p.fitness);
+    }
+  }
+}
 
 void FillBins(const TaskSpec& task, const std::vector<std::uint64_t>& seeds, int threads) {
   if (!task.bin) return;
@@ -64,7 +88,7 @@ nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const Tas
       {"approach_direction", {a.x(), a.y(), a.z()}},
       {"cone_deg", task.approach.cone_angle * 180 / M_PI}};
   settings.update(pipeline::GraspSettingsJson(task));
-  settings["map"] = pipeline::MapJson(task.environment.map);
+  settings["map"] = pipeline::MapJson(task);
   return settings;
 }
 

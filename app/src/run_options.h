@@ -35,6 +35,9 @@ struct RunOptions {
 /// the convex decompositions.
 void ResolveTaskMap(TaskSpec* task);
 
+/// One line per part found in the task's scan: its shape, pose and fit figures.
+void PrintLocated(const std::vector<LocatedPart>& located);
+
 /// Fills a bin task's bin for each seed, on `threads` threads, into the cache, before
 /// anything is written: a pile that does not settle is refused as input (exit 2), and the
 /// evaluations then read their fills from the cache. Does nothing for a task without a bin.

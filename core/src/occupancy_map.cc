@@ -20,13 +20,19 @@ namespace {
 const ParamSpec<CameraIntrinsics>& IntrinsicsSpec() {
   using P = CameraIntrinsics;
   constexpr char kFocal[] = "be a positive focal length (pixels)";
-  static const ParamSpec<P> spec{"",
-                                 {Required(NumberField(
-                                      "fx", &P::fx, [](const P& k) { return k.fx > 0; }, kFocal)),
-                                  Required(NumberField(
-                                      "fy", &P::fy, [](const P& k) { return k.fy > 0; }, kFocal)),
-                                  Required(NumberField("cx", &P::cx, nullptr, "")),
-                                  Required(NumberField("cy", &P::cy, nullptr, ""))}};
+  constexpr char kSize[] = "be a number of pixels (0: unchecked)";
+  static const ParamSpec<P> spec{
+      "",
+      {Required(NumberField(
+           "fx", &P::fx, [](const P& k) { return k.fx > 0; }, kFocal)),
+       Required(NumberField(
+           "fy", &P::fy, [](const P& k) { return k.fy > 0; }, kFocal)),
+       Required(NumberField("cx", &P::cx, nullptr, "")),
+       Required(NumberField("cy", &P::cy, nullptr, "")),
+       IntegerField(
+           "width", &P::width, [](const P& k) { return k.width >= 0; }, kSize),
+       IntegerField(
+           "height", &P::height, [](const P& k) { return k.height >= 0; }, kSize)}};
   return spec;
 }
 

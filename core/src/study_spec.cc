@@ -1,12 +1,36 @@
 #include "ge/core/study_spec.h"
 
 #include <filesystem>
+#include <set>
 
 #include "ge/core/gripper_file.h"
 #include "study_input.h"
 #include "yaml_input.h"
 
 namespace ge {
+
+namespace {
+
+// A task over recordings becomes one task per recording, each beside its task file.
+void ExpandTaskRecordings(StudySpec* study) {
+  std::vector<TaskSpec> tasks;
+  std::vector<std::string> files;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < study->tasks.size(); ++i) {
+    for (TaskSpec& task : ExpandRecordings(study->tasks[i])) {
+      if (!names.insert(task.name).second) {
+        throw InputError(study->task_files[i] + ": two recordings make the task name '" +
+                         task.name + "'; a study's task names must be unique");
+      }
+      files.push_back(study->task_files[i]);
+      tasks.push_back(std::move(task));
+    }
+  }
+  study->tasks = std::move(tasks);
+  study->task_files = std::move(files);
+}
+
+}  // namespace
 
 StudySpec LoadStudyFile(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
@@ -24,6 +48,7 @@ StudySpec LoadStudyFile(const std::string& path) {
   internal::ReadFiles<TaskSpec>(
       in, "tasks", "a study", LoadTaskFile, [](const TaskSpec& t) { return t.name; },
       &study.task_files, &study.tasks);
+  ExpandTaskRecordings(&study);
   if (study.samples) {
     for (TaskSpec& task : study.tasks) task.sampling.n = *study.samples;
   }

@@ -8,6 +8,7 @@
 #include "ge/core/approach_spec.h"
 #include "ge/core/capture_settings.h"
 #include "ge/core/filter_params.h"
+#include "ge/core/locate_settings.h"
 #include "ge/core/planning_params.h"
 #include "ge/core/quality_params.h"
 #include "ge/core/sampling_params.h"
@@ -311,6 +312,47 @@ const ParamSpec<RobustnessParams>& RobustnessParams::Spec() {
            "angle_sigma", &P::angle_sigma,
            [](const P& p) { return p.angle_sigma >= 0 && p.angle_sigma <= M_PI; },
            "be between 0 and 180 degrees")}};
+  return spec;
+}
+
+const ParamSpec<LocateSettings>& LocateSettings::Spec() {
+  using P = LocateSettings;
+  static const ParamSpec<P> spec{
+      "locate",
+      {ChoiceField("fit", &P::fit, {"box", "mesh"}),
+       LengthVectorField(
+           "near", &P::near,
+           [](const P& p) { return p.near.allFinite() || p.near.array().isNaN().all(); },
+           "be a point (m)"),
+       BoxField(
+           "size", &P::size,
+           [](const P& p) {
+             return !p.size || ((p.size->max().array() >= p.size->min().array()).all() &&
+                                (p.size->min().array() >= 0).all());
+           },
+           "have max at least min and min at least 0 for each of long, short, height"),
+       LengthField(
+           "min_height", &P::min_height, [](const P& p) { return p.min_height > 0; },
+           "be positive (m)"),
+       LengthField(
+           "cluster_tolerance", &P::cluster_tolerance,
+           [](const P& p) { return p.cluster_tolerance > 0; }, "be positive (m)"),
+       IntegerField(
+           "min_points", &P::min_points, [](const P& p) { return p.min_points >= 3; },
+           "be at least 3"),
+       ChoiceField("others", &P::others, {"fixed", "movable"}),
+       IntegerField(
+           "count", &P::count,
+           [](const P& p) {
+             return p.count >= 1 && p.count <= 100 && (p.count == 1 || p.fit == "mesh");
+           },
+           "be between 1 and 100, and 1 unless fit is mesh"),
+       LengthField(
+           "max_rms", &P::max_rms, [](const P& p) { return p.max_rms > 0; }, "be positive (m)"),
+       NumberField(
+           "min_fitness", &P::min_fitness,
+           [](const P& p) { return p.min_fitness > 0 && p.min_fitness <= 1; },
+           "be above 0 and at most 1")}};
   return spec;
 }
 

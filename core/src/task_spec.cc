@@ -7,6 +7,7 @@
 
 #include "ge/core/mesh_io.h"
 #include "object_input.h"
+#include "study_input.h"
 #include "yaml_input.h"
 
 namespace ge {
@@ -69,10 +70,20 @@ CaptureSettings ReadCapture(MapReader& in) {
   CaptureSettings c;
   in.Require(in.Has("cloud") != in.Has("depth"), in.Has("cloud") ? "depth" : "cloud",
              "be given, or else the other of cloud and depth, not both");
-  if (in.Has("cloud")) {
-    c.cloud = ExistingFile(in, "cloud", "point cloud file");
+  const bool cloud = in.Has("cloud");
+  const std::string key = cloud ? "cloud" : "depth";
+  std::string& file = cloud ? c.cloud : c.depth;
+  const YAML::Node entry = in.Child(key);
+  if (entry.IsScalar() && entry.Scalar().find_first_of("*?[") != std::string::npos) {
+    // A template over recordings: ExpandRecordings makes one task per match.
+    c.recordings = internal::Expand(in.file(), entry, in.prefix() + key);
+    c.recordings_key = internal::LocationOf(in.file(), entry).ToString() + ": " + in.prefix() +
+                       key + " (" + entry.Scalar() + ")";
+    file = c.recordings.front();
   } else {
-    c.depth = ExistingFile(in, "depth", "depth image");
+    file = ExistingFile(in, key, cloud ? "point cloud file" : "depth image");
+  }
+  if (!cloud) {
     in.Require(in.Has("intrinsics"), "intrinsics", "name the depth camera's intrinsics file");
     c.intrinsics = ExistingFile(in, "intrinsics", "intrinsics file");
   }
@@ -187,9 +198,19 @@ TaskSpec LoadTaskFile(const std::string& path) {
     task.bin = ReadBin(*bin, &task.object);
   } else {
     task.object = ReadObjectRef(in, "object");
-    task.X_WO = in.Pose("object_pose");
+    if (in.Has("locate")) {
+      in.Require(!in.Has("object_pose"), "object_pose", "be left out: locate finds the part");
+      task.locate.emplace();
+      ReadParamsMap(in, "locate", LocateSettings::Spec(), &*task.locate);
+    } else {
+      task.X_WO = in.Pose("object_pose");
+    }
   }
   task.environment = ReadEnvironment(in);
+  if (task.locate) {
+    in.Require(task.environment.capture.has_value(), "locate",
+               "come with a scan to find the part in (environment.capture)");
+  }
   if (task.bin) {
     for (const Box& wall : task.bin->Walls()) task.environment.boxes.push_back(wall);
   }
@@ -215,6 +236,32 @@ TaskSpec LoadTaskFile(const std::string& path) {
   task.seed = static_cast<std::uint64_t>(seed);
   in.Finish();
   return task;
+}
+
+std::vector<TaskSpec> ExpandRecordings(const TaskSpec& task) {
+  if (!task.environment.capture || task.environment.capture->recordings.empty()) return {task};
+  std::vector<TaskSpec> tasks;
+  for (const std::string& file : task.environment.capture->recordings) {
+    TaskSpec& one = tasks.emplace_back(task);
+    CaptureSettings& capture = *one.environment.capture;
+    (capture.cloud.empty() ? capture.depth : capture.cloud) = file;
+    capture.recordings.clear();
+    one.name = task.name + "@" + std::filesystem::path(file).stem().string();
+    one.template_name = task.name;
+    one.recording = file;
+  }
+  return tasks;
+}
+
+TaskSpec SingleRecording(const TaskSpec& task) {
+  std::vector<TaskSpec> tasks = ExpandRecordings(task);
+  if (tasks.size() > 1) {
+    throw InputError(task.environment.capture->recordings_key + " matches " +
+                     std::to_string(tasks.size()) +
+                     " recordings; this command runs one: name one file, or run them all in a "
+                     "study");
+  }
+  return std::move(tasks.front());
 }
 
 }  // namespace ge

@@ -1,5 +1,6 @@
 #include "ge/pipeline/run_json.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 
@@ -25,12 +26,34 @@ std::string Hex64(std::uint64_t value) {
   return buffer;
 }
 
-nlohmann::ordered_json MapJson(const OccupancyMap& map) {
+nlohmann::ordered_json MapJson(const TaskSpec& task) {
+  const OccupancyMap& map = task.environment.map;
   if (map.empty()) return nullptr;
-  return {{"source", map.source},
-          {"resolution_m", map.resolution},
-          {"occupied_voxels", map.VoxelCount()},
-          {"cells", map.cells.size()}};
+  nlohmann::ordered_json json = {{"source", map.source},
+                                 {"resolution_m", map.resolution},
+                                 {"occupied_voxels", map.VoxelCount()},
+                                 {"cells", map.cells.size()}};
+  if (!task.located.empty()) json["located"] = LocatedJson(task.located);
+  return json;
+}
+
+nlohmann::ordered_json LocatedJson(const std::vector<LocatedPart>& located) {
+  nlohmann::ordered_json parts = nlohmann::ordered_json::array();
+  for (const LocatedPart& p : located) {
+    const Eigen::Vector3d t = p.X_WO.translation();
+    const Eigen::Quaterniond q(p.X_WO.linear());
+    const Eigen::Vector3d x = p.X_WO.linear().col(0);
+    nlohmann::ordered_json part = {{"shape", p.shape},
+                                   {"position_m", {t.x(), t.y(), t.z()}},
+                                   {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                                   {"yaw_deg", std::atan2(x.y(), x.x()) * 180 / M_PI}};
+    if (p.shape == "box") part["size_m"] = {p.size.x(), p.size.y(), p.size.z()};
+    part["points"] = p.points;
+    part["rms_m"] = p.rms;
+    if (p.shape != "box") part["fitness"] = p.fitness;
+    parts.push_back(std::move(part));
+  }
+  return parts;
 }
 
 nlohmann::ordered_json GraspSettingsJson(const TaskSpec& task) {

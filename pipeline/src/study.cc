@@ -57,6 +57,11 @@ nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
   for (std::size_t i = 0; i < study.tasks.size(); ++i) {
     const TaskSpec& task = study.tasks[i];
     if (task.bin && BinTargets(task) > 1) tasks[i]["bin_targets"] = BinTargets(task);
+    if (!task.recording.empty()) {
+      tasks[i]["template"] = task.template_name;
+      tasks[i]["recording"] = task.recording;
+      tasks[i]["recording_digest"] = Hex64(FileDigest(task.recording));
+    }
     // A scanned map is more input than the task file: the scan may change under it.
     const OccupancyMap& map = study.tasks[i].environment.map;
     if (map.empty()) continue;
@@ -104,7 +109,7 @@ store::RunInfo StudyRunInfo(const StudySpec& study, const StudyItem& item, int t
   settings.update(GraspSettingsJson(task));
   settings["simulation"] = SimulationJson(task.simulation, EvaluationOptions().wrench);
   settings.update(ScoringSettingsJson(task));
-  settings["map"] = MapJson(task.environment.map);
+  settings["map"] = MapJson(task);
   std::string name = task.name;
   if (task.bin && BinTargets(task) > 1) {
     name += " part " + std::to_string(item.bin_part + 1);

@@ -40,10 +40,10 @@ Eigen::Isometry3d LevellingFrame(const Eigen::Vector3d& n, double offset,
   return X_AW;
 }
 
-void RequirePoints(const Points& points, const Scan& scan, const std::string& stage,
+void RequirePoints(const Points& points, const std::string& source, const std::string& stage,
                    const std::string& hint) {
   if (points.empty()) {
-    throw InputError(scan.source + ": no points left after " + stage + " (" + hint + ")");
+    throw InputError(source + ": no points left after " + stage + " (" + hint + ")");
   }
 }
 
@@ -56,7 +56,8 @@ Points CleanPoints(const Scan& scan, const CaptureSettings& settings, CaptureRep
     if (p_S.allFinite()) points.push_back(scan.X_AS * p_S);
   }
   r->finite = static_cast<std::int64_t>(points.size());
-  RequirePoints(points, scan, "dropping non-finite points", "the scan holds no valid measurement");
+  RequirePoints(points, scan.source, "dropping non-finite points",
+                "the scan holds no valid measurement");
 
   if (settings.crop) {
     const Eigen::AlignedBox3d& crop = *settings.crop;
@@ -65,7 +66,7 @@ Points CleanPoints(const Scan& scan, const CaptureSettings& settings, CaptureRep
                  points.end());
   }
   r->cropped = static_cast<std::int64_t>(points.size());
-  RequirePoints(points, scan, "the crop box",
+  RequirePoints(points, scan.source, "the crop box",
                 "capture.crop is in the scan frame A: check its bounds");
 
   if (settings.voxel_size > 0) {
@@ -78,14 +79,14 @@ Points CleanPoints(const Scan& scan, const CaptureSettings& settings, CaptureRep
     points = internal::VoxelDownsample(points, settings.voxel_size);
   }
   r->downsampled = static_cast<std::int64_t>(points.size());
-  RequirePoints(points, scan, "the voxel grid", "capture.voxel_size");
+  RequirePoints(points, scan.source, "the voxel grid", "capture.voxel_size");
 
   if (settings.outlier_neighbours > 0) {
     points = internal::RemoveStatisticalOutliers(points, settings.outlier_neighbours,
                                                  settings.outlier_stddev);
   }
   r->inliers = static_cast<std::int64_t>(points.size());
-  RequirePoints(points, scan, "outlier removal",
+  RequirePoints(points, scan.source, "outlier removal",
                 "raise capture.outlier_stddev, or set capture.outlier_neighbours to 0");
   return points;
 }
@@ -137,19 +138,32 @@ std::unique_ptr<SceneMap::Impl> InsertRays(const Points& points_W, const Eigen::
 
 }  // namespace
 
+LevelledScan CleanAndLevel(const Scan& scan, const CaptureSettings& settings) {
+  GE_DEMAND(settings.IsValid());
+  LevelledScan out;
+  out.source = scan.source;
+  CaptureReport& r = out.report;
+  out.points_W = CleanPoints(scan, settings, &r);
+  const Eigen::Vector3d p_AS = scan.X_AS.translation();
+  if (settings.level) Level(out.points_W, p_AS, settings.plane_distance, &r);
+  for (Eigen::Vector3d& p : out.points_W) p = r.X_WA * p;
+  r.sensor_origin_W = r.X_WA * p_AS;
+  return out;
+}
+
 SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
                  const std::vector<PlacedMesh>& parts, CaptureReport* report) {
-  GE_DEMAND(settings.IsValid());
-  CaptureReport r;
-  Points points = CleanPoints(scan, settings, &r);
-  const Eigen::Vector3d p_AS = scan.X_AS.translation();
-  if (settings.level) Level(points, p_AS, settings.plane_distance, &r);
-  for (Eigen::Vector3d& p : points) p = r.X_WA * p;
-  r.sensor_origin_W = r.X_WA * p_AS;
+  return Capture(CleanAndLevel(scan, settings), settings, parts, report);
+}
 
+SceneMap Capture(LevelledScan scan, const CaptureSettings& settings,
+                 const std::vector<PlacedMesh>& parts, CaptureReport* report) {
+  GE_DEMAND(settings.IsValid());
+  CaptureReport r = scan.report;
+  Points& points = scan.points_W;
   r.removed_parts = internal::RemovePartPoints(parts, settings.remove_tolerance, &points);
   r.inserted = static_cast<std::int64_t>(points.size());
-  RequirePoints(points, scan, "removing the object and neighbours",
+  RequirePoints(points, scan.source, "removing the object and neighbours",
                 "every point lies within capture.remove_tolerance of a part: check their "
                 "poses");
 

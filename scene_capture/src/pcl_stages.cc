@@ -8,9 +8,12 @@
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace ge::scene::internal {
@@ -93,6 +96,33 @@ PlaneFit FitPlane(const Points& points, double distance) {
   fit.offset = -coefficients.values[3] / norm;  // PCL: n.p + d = 0
   fit.inliers.assign(inliers.indices.begin(), inliers.indices.end());
   return fit;
+}
+
+std::vector<std::vector<int>> EuclideanClusters(const Points& points, double tolerance,
+                                                int min_points) {
+  if (points.empty()) return {};
+  SilencePcl();
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = ToPcl(points);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(cloud);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extract;
+  extract.setClusterTolerance(tolerance);
+  extract.setMinClusterSize(min_points);
+  extract.setMaxClusterSize(static_cast<int>(points.size()));
+  extract.setSearchMethod(tree);
+  extract.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> found;
+  extract.extract(found);
+  std::vector<std::vector<int>> clusters;
+  for (const pcl::PointIndices& c : found) {
+    clusters.emplace_back(c.indices.begin(), c.indices.end());
+    std::sort(clusters.back().begin(), clusters.back().end());
+  }
+  // PCL sorts by size; equal sizes keep an order fixed by their first point.
+  std::stable_sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
+    return a.size() != b.size() ? a.size() > b.size() : a.front() < b.front();
+  });
+  return clusters;
 }
 
 }  // namespace ge::scene::internal

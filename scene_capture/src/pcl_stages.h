@@ -33,4 +33,9 @@ struct PlaneFit {
 };
 PlaneFit FitPlane(const Points& points, double distance);
 
+/// PCL EuclideanClusterExtraction: groups of points chained by gaps of at most `tolerance`
+/// (m), of at least `min_points` each, largest first (indices into the points).
+std::vector<std::vector<int>> EuclideanClusters(const Points& points, double tolerance,
+                                                int min_points);
+
 }  // namespace ge::scene::internal

@@ -14,6 +14,7 @@
 
 #include "ge/core/error.h"
 #include "ge/core/file_header.h"
+#include "ge/core/params.h"
 #include "ge/scene_capture/scene_capture.h"
 #include "image_header.h"
 #include "pcd.h"
@@ -167,6 +168,19 @@ Scan ReadDepthImage(const std::string& path, const CameraIntrinsics& k) {
   } else {
     Fail(path, DescribeImageType(image) +
                    "; a depth image must be 16-bit single-channel PNG (mm) or 32-bit float (m)");
+  }
+
+  const auto size = [](int width, int height) {
+    return std::to_string(width) + " x " + std::to_string(height);
+  };
+  if ((k.width > 0 && k.width != image.cols) || (k.height > 0 && k.height != image.rows)) {
+    Fail(path, "the image is " + size(image.cols, image.rows) + " pixels; its intrinsics say " +
+                   size(k.width, k.height));
+  }
+  if (!(k.cx >= 0 && k.cx <= image.cols && k.cy >= 0 && k.cy <= image.rows)) {
+    Fail(path, "the intrinsics' principal point (" + ge::internal::FormatNumber(k.cx) + ", " +
+                   ge::internal::FormatNumber(k.cy) + ") lies outside the image's " +
+                   size(image.cols, image.rows) + " pixels: are they this camera's?");
   }
 
   Scan scan;

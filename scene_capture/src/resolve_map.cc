@@ -2,6 +2,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "ge/core/content_cache.h"
 #include "ge/core/error.h"
@@ -35,10 +36,31 @@ void AddFile(const std::string& path, Fnv1a* hash) {
   hash->AddValue(size);
 }
 
+// What decides which points a located part takes from the map (its pose is in the parts).
+void AddLocate(const LocateSettings& l, Fnv1a* hash) {
+  AddString(l.fit, hash);
+  hash->Add(l.near.data(), sizeof(double) * 3);
+  hash->AddValue(l.size.has_value());
+  if (l.size) {
+    hash->Add(l.size->min().data(), sizeof(double) * 3);
+    hash->Add(l.size->max().data(), sizeof(double) * 3);
+  }
+  hash->AddValue(l.min_height);
+  hash->AddValue(l.cluster_tolerance);
+  hash->AddValue(l.min_points);
+  AddString(l.others, hash);
+  hash->AddValue(l.count);
+  hash->AddValue(l.max_rms);
+  hash->AddValue(l.min_fitness);
+}
+
 // The scan's bytes, every setting and every part: what the captured map depends on.
-std::uint64_t CaptureDigest(const CaptureSettings& s, const std::vector<PlacedMesh>& parts) {
+std::uint64_t CaptureDigest(const CaptureSettings& s, const std::optional<LocateSettings>& locate,
+                            const std::vector<PlacedMesh>& parts) {
   Fnv1a hash;
   AddString(kCacheVersion, &hash);
+  // Absent for a task without `locate`, whose maps keep the digests they had.
+  if (locate) AddLocate(*locate, &hash);
   if (!s.cloud.empty()) {
     AddFile(s.cloud, &hash);
   } else {
@@ -93,18 +115,25 @@ void ResolveMap(TaskSpec* task, const std::string& cache_dir) {
   if (!env.capture) return;
   const CaptureSettings& settings = *env.capture;
   GE_DEMAND(settings.IsValid());
-  const std::vector<PlacedMesh> parts = TaskParts(*task);
   const std::string source = settings.cloud.empty() ? settings.depth : settings.cloud;
   if (source.empty()) throw InputError("capture: names neither a cloud nor a depth image");
+  // The parts are found on every run (they are the task's target), the map only on a miss.
+  std::optional<LevelledScan> levelled;
+  if (task->locate) {
+    levelled = CleanAndLevel(ReadScan(settings), settings);
+    PlaceLocatedParts(LocateParts(*task->locate, task->object.mesh, &*levelled), task);
+  }
+  const std::vector<PlacedMesh> parts = TaskParts(*task);
 
   // Entries are maps/<digest>.bt, OctoMap files any tool opens; the digest reads the scan's
   // bytes, so it is only made for a cache.
   const ContentCache cache(cache_dir, {"maps", "", ".bt"});
-  const std::uint64_t key = cache.enabled() ? CaptureDigest(settings, parts) : 0;
+  const std::uint64_t key = cache.enabled() ? CaptureDigest(settings, task->locate, parts) : 0;
   std::optional<SceneMap> map;
   cache.ReadFile(key, [&map](const std::string& path) { map = SceneMap::Load(path); });
   if (!map) {
-    map = Capture(ReadScan(settings), settings, parts, nullptr);
+    map = levelled ? Capture(std::move(*levelled), settings, parts, nullptr)
+                   : Capture(ReadScan(settings), settings, parts, nullptr);
     cache.WriteFile(key, [&map](const std::string& path) { map->Save(path); });
   }
   env.map = map->Occupied(source);

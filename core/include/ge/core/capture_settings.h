@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ge/core/params.h"
 
@@ -14,9 +15,13 @@ namespace ge {
 /// Frames: the scan's points are in the sensor frame S; `X_AS` places the sensor in the
 /// scan frame A (where `crop` is given); levelling then maps A to the task frame W.
 struct CaptureSettings {
-  std::string cloud;                        // .pcd or .ply; or else:
-  std::string depth;                        // 16-bit PNG (mm) or 32-bit float EXR/TIFF (m) ...
-  std::string intrinsics;                   // ... with a YAML file of fx, fy, cx, cy (pixels)
+  std::string cloud;       // .pcd or .ply; or else:
+  std::string depth;       // 16-bit PNG (mm) or 32-bit float EXR/TIFF (m) ...
+  std::string intrinsics;  // ... with a YAML file of fx, fy, cx, cy (pixels)
+  // When `cloud` or `depth` is a glob: its matches, sorted (the field names the first), and
+  // where it was written ("file:line: environment.capture.depth"), for messages.
+  std::vector<std::string> recordings;
+  std::string recordings_key;
   std::optional<Eigen::Isometry3d> X_AS;    // default: a cloud's own viewpoint, or identity
   std::optional<Eigen::AlignedBox3d> crop;  // scan frame A; none keeps every point
   double voxel_size{0.005};                 // m, voxel-grid down-sampling (`voxel`); 0 for none

@@ -29,10 +29,11 @@ struct OccupancyMap {
 /// Pinhole camera intrinsics (pixels). Camera frame: x right, y down, z forward.
 struct CameraIntrinsics {
   double fx{0}, fy{0}, cx{0}, cy{0};
+  int width{0}, height{0};  // the images' size (pixels), when known: 0 leaves it unchecked
 };
 
-/// Reads a YAML file of fx, fy, cx, cy (positive focal lengths). Throws InputError naming
-/// the file, the line and the key.
+/// Reads a YAML file of fx, fy, cx, cy (positive focal lengths) and optionally width and
+/// height. Throws InputError naming the file, the line and the key.
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path);
 
 }  // namespace ge

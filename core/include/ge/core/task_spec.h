@@ -10,6 +10,7 @@
 #include "ge/core/error.h"
 #include "ge/core/filter_params.h"
 #include "ge/core/geometry.h"
+#include "ge/core/locate_settings.h"
 #include "ge/core/object_model.h"
 #include "ge/core/occupancy_map.h"
 #include "ge/core/planning_params.h"
@@ -50,6 +51,9 @@ struct Neighbour {
 struct TaskSpec {
   std::string name;
   std::string source;  // the task file, or "built-in"
+  /// For one of the tasks ExpandRecordings made: the name of the task file's task, and the
+  /// recording this one scans (its capture's cloud or depth image).
+  std::string template_name, recording;
   ObjectModel object;  // in a bin, the part it is filled with
   Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};
   Environment environment;  // with a bin, its walls and floor among the boxes
@@ -57,6 +61,11 @@ struct TaskSpec {
   /// A bin instead of a placed part: until pipeline::ResolveBin fills it for a seed and
   /// picks the target, X_WO and neighbours are empty.
   std::optional<BinSpec> bin;
+  /// `locate:`: the part is found in the captured scan. Until scene::ResolveMap finds it,
+  /// X_WO is the identity; then `located` holds what was found, the target first (its
+  /// pose is X_WO, the others' the neighbours' it added).
+  std::optional<LocateSettings> locate;
+  std::vector<LocatedPart> located;
   ApproachSpec approach;
   Thresholds thresholds;
   SamplerParams sampling;
@@ -72,5 +81,13 @@ struct TaskSpec {
 /// Loads a task file (see README "Task file"); object and neighbour files are named by
 /// paths relative to it, or given inline. Throws InputError on the first bad value.
 TaskSpec LoadTaskFile(const std::string& path);
+
+/// One task per recording when the task's capture names a glob (in the glob's sorted
+/// order, each named `<task>@<file stem>`), else the task itself.
+std::vector<TaskSpec> ExpandRecordings(const TaskSpec& task);
+
+/// The task of one recording: `task` itself, or with a glob, its only match. Throws
+/// InputError when the glob matched several, for a command that runs one task.
+TaskSpec SingleRecording(const TaskSpec& task);
 
 }  // namespace ge

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "ge/core/task_spec.h"
 #include "ge/metrics/combined_quality.h"
@@ -20,8 +21,10 @@ namespace ge::pipeline {
 std::string Hex64(std::uint64_t value);
 
 /// The scanned map of a task's environment (null for none): its source, resolution and
-/// occupied voxels.
-nlohmann::ordered_json MapJson(const OccupancyMap& map);
+/// occupied voxels, and the parts found in its scan (LocatedJson) when the task has any.
+nlohmann::ordered_json MapJson(const TaskSpec& task);
+/// Each located part's shape, pose (position, quaternion, yaw about z) and fit figures.
+nlohmann::ordered_json LocatedJson(const std::vector<LocatedPart>& located);
 /// How the grasp databases were built: the sampler's N and what it counts, the target
 /// check, the episodes' prefilter and the coverage filter.
 nlohmann::ordered_json GraspSettingsJson(const TaskSpec& task);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ge/core/error.h"
 #include "ge/core/mesh.h"
 #include "ge/core/occupancy_map.h"
 #include "ge/core/task_spec.h"
@@ -56,6 +57,15 @@ struct CaptureReport {
   std::int64_t free_voxels{0};
 };
 
+/// A scan through Capture's first stages: cleaned (finite points, crop, voxel grid, outlier
+/// removal) and levelled on its dominant plane when settings.level.
+struct LevelledScan {
+  std::string source;
+  std::vector<Eigen::Vector3d> points_W;  // task frame W
+  CaptureReport report;                   // the stages so far
+};
+LevelledScan CleanAndLevel(const Scan& scan, const CaptureSettings& settings);
+
 /// An OctoMap occupancy tree (kept in src/), with occupied and carved free space.
 class SceneMap {
  public:
@@ -76,7 +86,7 @@ class SceneMap {
 
  private:
   explicit SceneMap(std::unique_ptr<Impl> impl);
-  friend SceneMap Capture(const Scan&, const CaptureSettings&, const std::vector<PlacedMesh>&,
+  friend SceneMap Capture(LevelledScan, const CaptureSettings&, const std::vector<PlacedMesh>&,
                           CaptureReport*);
   std::unique_ptr<Impl> impl_;
 };
@@ -87,11 +97,34 @@ class SceneMap {
 /// Throws InputError naming the scan and the stage when no points are left.
 SceneMap Capture(const Scan& scan, const CaptureSettings& settings,
                  const std::vector<PlacedMesh>& parts, CaptureReport* report);
+/// Capture's last stages, on a scan CleanAndLevel has prepared.
+SceneMap Capture(LevelledScan scan, const CaptureSettings& settings,
+                 const std::vector<PlacedMesh>& parts, CaptureReport* report);
+
+/// The part a task's `locate:` describes is not in its scan. The user's error, as any
+/// InputError; a study records it for that recording and goes on with the others.
+class PartNotFound : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+/// Finds the parts `locate` describes in `scan` (task frame, the plane z = 0): the target
+/// first, then further instances of a registered `part`, then with `others: movable` a box
+/// per other cluster. Removes each found part's points from scan->points_W (a fitted box's
+/// whole cluster), so that the map keeps none of them. Throws InputError naming the scan
+/// and why (PartNotFound) when the target is not found.
+std::vector<LocatedPart> LocateParts(const LocateSettings& locate, const TriangleMesh& part,
+                                     LevelledScan* scan);
+
+/// The target and neighbours of `located` put into `task`: a fitted box becomes a part of
+/// that size with the task's mass and friction, a registered part keeps its mesh.
+void PlaceLocatedParts(std::vector<LocatedPart> located, TaskSpec* task);
 
 /// The object and the neighbours of `task`, at their poses.
 std::vector<PlacedMesh> TaskParts(const TaskSpec& task);
 
-/// Fills task->environment.map from its `octomap` file, or from its `capture` settings:
+/// Fills task->environment.map from its `octomap` file, or from its `capture` settings
+/// (first finding the parts in the scan when the task has `locate`):
 /// captured once and cached in `cache_dir` ("" for no cache) as maps/<digest>.bt, the digest
 /// of the scan's bytes, the settings and the parts. Does nothing for a task without either.
 /// The cache follows ContentCache's policy (ge/core/content_cache.h): a cached map that
