@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iterator>
 #include <memory>
 
@@ -18,10 +20,15 @@ namespace {
 
 // The built-in scanned example reads the shared table scan, from the project's root.
 constexpr char kExampleScan[] = "../shared/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
+// The recorded example: the project's recorded-box task (its first frame) and wide jaws.
+constexpr char kExampleRecorded[] = "data/tasks/recorded_box.yaml";
+constexpr std::int64_t kExampleRecordedSamples = 100;  // seven jaws in under a minute
+constexpr char kExampleWideJaws[] = "data/grippers/wide";
 
 struct EvaluateOptions : RunOptions {
   bool example{false};
   bool example_scan{false};
+  bool example_recorded{false};
   std::string approach;  // "" : the task's planning.enabled
 };
 
@@ -109,12 +116,14 @@ void PrintTable(const TaskSpec& task, const std::vector<Scored>& scored, std::ui
 // The task the options name, with --samples and --approach applied. Throws InputError for
 // options that do not go together.
 TaskSpec LoadEvaluateTask(const EvaluateOptions& options) {
-  const bool example = options.example || options.example_scan;
-  if (options.example && options.example_scan) {
-    ThrowInputError({"command line"}, "give one of --example and --example-scan");
+  const int examples = options.example + options.example_scan + options.example_recorded;
+  const bool example = examples > 0;
+  if (examples > 1) {
+    ThrowInputError({"command line"},
+                    "give one of --example, --example-scan and --example-recorded");
   }
   if (example && (!options.task.empty() || !options.gripper.empty())) {
-    ThrowInputError({"command line"}, "--example and --example-scan take no --task or --gripper");
+    ThrowInputError({"command line"}, "the examples take no --task or --gripper");
   }
   if (!example && (options.task.empty() || options.gripper.empty() || options.out.empty())) {
     ThrowInputError({"command line"}, "evaluate needs --task, --gripper and --out (or --example)");
@@ -130,6 +139,14 @@ TaskSpec LoadEvaluateTask(const EvaluateOptions& options) {
                       "../shared");
     }
     task = ExampleScanTask(example_samples, kExampleScan);
+    ResolveTaskMap(&task);
+  } else if (options.example_recorded) {
+    if (!std::filesystem::is_regular_file(kExampleRecorded)) {
+      ThrowInputError({kExampleRecorded},
+                      "--example-recorded reads this task: run it from the project's root");
+    }
+    task = ExpandRecordings(LoadTaskFile(kExampleRecorded)).front();
+    task.sampling.n = options.samples > 0 ? options.samples : kExampleRecordedSamples;
     ResolveTaskMap(&task);
   } else {
     task = options.LoadTask();
@@ -161,11 +178,30 @@ void WriteReports(const std::filesystem::path& dir, const TaskSpec& task,
   std::printf("-> %s\n", (dir / "report.json").c_str());
 }
 
+// The seven reference jaws on the wide-stroke gripper, as the project's files give them.
+std::vector<GripperDesign> WideReferenceGrippers() {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(kExampleWideJaws, ec)) {
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path().string());
+  }
+  if (files.empty()) {
+    ThrowInputError({kExampleWideJaws},
+                    "--example-recorded reads its jaws here: run it from the project's root");
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<GripperDesign> grippers;
+  for (const std::string& file : files) grippers.push_back(LoadGripperFile(file));
+  return grippers;
+}
+
 void RunEvaluate(const EvaluateOptions& options) {
   const TaskSpec task = LoadEvaluateTask(options);
-  const bool example = options.example || options.example_scan;
+  const bool example = options.example || options.example_scan || options.example_recorded;
   const std::vector<GripperDesign> grippers =
-      example ? ReferenceGrippers() : std::vector<GripperDesign>{LoadGripperFile(options.gripper)};
+      options.example_recorded ? WideReferenceGrippers()
+      : example                ? ReferenceGrippers()
+                               : std::vector<GripperDesign>{LoadGripperFile(options.gripper)};
   const std::uint64_t seed = options.Seed(task);
 
   pipeline::EvaluationOptions eval;
@@ -218,6 +254,10 @@ void AddEvaluateCommand(CLI::App* app) {
                 "the built-in scanned cell (a real stereo scan of a table with a mug, "
                 "../shared/data/clouds/, captured into a 5 mm OctoMap) with a cylinder beside "
                 "the mug and the seven reference grippers (default 500 samples)");
+  cmd->add_flag("--example-recorded", options->example_recorded,
+                "one real Kinect frame of a cardboard box beside a laptop (data/tasks/"
+                "recorded_box.yaml, run from the project's root): the box found in the scan, "
+                "the seven reference jaws on a 250 mm, 100 N gripper (default 100 samples)");
   cmd->add_option("--approach", options->approach,
                   "planned: plan each approach inside the cone, targets without a path are "
                   "unreachable; straight: every target along its own approach axis "

@@ -205,14 +205,15 @@ void WriteBarChart(const TaskSummary& task, const std::filesystem::path& png) {
   for (const Metric& metric : kMetrics) {
     entries.push_back({metric.mark, metric.color, metric.legend});
   }
-  entries.push_back({Mark::kErrorBar, kInk, std::string(kPlusMinus) + "1 std. dev. over seeds"});
+  entries.push_back(
+      {Mark::kErrorBar, kInk, std::string(kPlusMinus) + "1 std. dev. over " + task.repeat + "s"});
   const cv::Size legend = chart::Legend(nullptr, {}, width - kLeft - kRight, entries);
   const cv::Rect plot(kLeft, 96 + legend.height, width - kLeft - kRight, 540);
   const int table_top = plot.br().y + 66;
   cv::Mat img(table_top + 4 * kTableRow + 20, width, CV_8UC3, chart::kWhite);
 
   chart::DrawTitle(img, task.task + ": grippers compared (mean over " + std::to_string(seeds) +
-                            (seeds == 1 ? " seed)" : " seeds)"));
+                            " " + task.repeat + (seeds == 1 ? ")" : "s)"));
   Text(img,
        "Each bar relative to the best gripper on this task; W and W20 share one scale, "
        "the best W20.",

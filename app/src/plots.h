@@ -28,6 +28,8 @@ struct GripperSummary {
 struct TaskSummary {
   std::string task;
   std::vector<GripperSummary> grippers;  // in the study's gripper order
+  std::string repeat{"seed"};  // what one repeat is: a seed, or for a task over recordings
+                               // a recording (a run, with several seeds)
 };
 
 /// The reference figure: per gripper, grouped bars of S, C and W (mean over seeds, each

@@ -48,6 +48,7 @@ void ResolveTaskMap(TaskSpec* task) {
   if (task->located.empty()) return;
   std::printf("%s:\n", task->name.c_str());
   PrintLocated(task->located);
+  std::fflush(stdout);  // before the progress lines on stderr
 }
 
 void PrintLocated(const std::vector<LocatedPart>& located) {

@@ -8,6 +8,7 @@
 #include "ge/core/error.h"
 #include "ge/core/parallel.h"
 #include "ge/pipeline/study.h"
+#include "ge/scene_capture/scene_capture.h"
 #include "optimize_report.h"
 #include "output.h"
 #include "progress.h"
@@ -41,7 +42,16 @@ void Report(const store::Store& db, const fs::path& dir) {
 void RunStudyCommand(const StudyOptions& options) {
   const pipeline::Shard shard = ParseShard(options.shard);
   StudySpec study = LoadStudyFile(options.study_file);
-  for (TaskSpec& task : study.tasks) ResolveTaskMap(&task);
+  for (TaskSpec& task : study.tasks) {
+    // A recording whose part is not found is one failed row; the study goes on.
+    try {
+      ResolveTaskMap(&task);
+    } catch (const scene::PartNotFound& e) {
+      task.locate_failure = e.what();
+      std::printf("%s: not evaluated: %s\n", task.name.c_str(), e.what());
+      std::fflush(stdout);
+    }
+  }
   const int threads = options.threads > 0 ? options.threads : HardwareThreads();
   for (const TaskSpec& task : study.tasks) FillBins(task, study.seeds, threads);
   const nlohmann::ordered_json identity = pipeline::StudyIdentity(study);

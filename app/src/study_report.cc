@@ -27,9 +27,12 @@ constexpr char kSeparabilityDefinition[] =
 // The study as its store's identity names it.
 struct StudyLayout {
   Json identity;
-  std::vector<std::string> tasks;
+  std::vector<std::string> tasks;  // those with runs
   std::vector<std::string> grippers;
   std::vector<std::uint64_t> seeds;
+  // A task file over recordings: its name, and the tasks of its recordings that have runs.
+  std::vector<std::pair<std::string, std::vector<std::string>>> templates;
+  std::vector<Json> failed;  // the tasks whose part was not found: {task, recording, reason}
 };
 
 // One complete evaluation of the study, as recomputed from the store.
@@ -53,6 +56,19 @@ StudyLayout ReadLayout(const store::Store& db, const std::string& store_path) {
   StudyLayout layout;
   layout.identity = Json::parse(*held);
   for (const Json& t : layout.identity.at("tasks")) {
+    if (t.contains("locate_failure")) {
+      layout.failed.push_back({{"task", t.at("name")},
+                               {"recording", t.value("recording", "")},
+                               {"reason", t.at("locate_failure")}});
+      continue;
+    }
+    if (t.contains("template")) {
+      const std::string name = t.at("template");
+      if (layout.templates.empty() || layout.templates.back().first != name) {
+        layout.templates.push_back({name, {}});
+      }
+      layout.templates.back().second.push_back(t.at("name"));
+    }
     // A bin that picks each of its parts is scored per place from the top (StudyRunInfo).
     const int parts = t.value("bin_targets", 0);
     if (parts == 0) layout.tasks.push_back(t.at("name"));
@@ -194,15 +210,19 @@ Json TaskJson(const std::string& task, const Json& map,
           {"separability", {{"definition", kSeparabilityDefinition}, {"pairs", pairs}}}};
 }
 
-// The grippers' results on `task`, in the study's gripper order; those with no run are
-// left out.
-std::vector<GripperResult> SummarizeTask(const std::string& task, const StudyLayout& layout,
+// The grippers' results over the runs of `tasks` (one task, or a template's recordings),
+// in the study's gripper order; those with no run are left out.
+std::vector<GripperResult> SummarizeTask(const std::vector<std::string>& tasks,
+                                         const StudyLayout& layout,
                                          const std::vector<StoredRun>& runs) {
   std::vector<GripperResult> grippers;
   for (const std::string& gripper : layout.grippers) {
     std::vector<const RunRow*> rows;
     for (const StoredRun& run : runs) {
-      if (run.row.task == task && run.row.gripper == gripper) rows.push_back(&run.row);
+      if (run.row.gripper == gripper &&
+          std::find(tasks.begin(), tasks.end(), run.row.task) != tasks.end()) {
+        rows.push_back(&run.row);
+      }
     }
     if (!rows.empty()) grippers.push_back(SummarizeGripper(rows));
   }
@@ -291,20 +311,39 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
   }
   std::string metrics_csv;
   Json task_reports = Json::array();
-  for (const std::string& task : layout.tasks) {
-    const std::vector<GripperResult> grippers = SummarizeTask(task, layout, runs);
+  // Each task's rows, then each template's over its recordings.
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  for (const std::string& task : layout.tasks) groups.push_back({task, {task}});
+  groups.insert(groups.end(), layout.templates.begin(), layout.templates.end());
+  for (const auto& [name, tasks] : groups) {
+    const std::vector<GripperResult> grippers = SummarizeTask(tasks, layout, runs);
     if (grippers.empty()) continue;
-    TaskSummary summary{task, {}};
+    TaskSummary summary{name, {}};
+    const bool recordings = tasks.size() != 1 || tasks.front() != name;
+    if (recordings) summary.repeat = layout.seeds.size() == 1 ? "recording" : "run";
     for (const GripperResult& g : grippers) {
       if (metrics_csv.empty()) metrics_csv = MetricsCsvHeader(g);
-      metrics_csv += MetricsCsvRow(task, g);
+      metrics_csv += MetricsCsvRow(name, g);
       summary.grippers.push_back(g.summary);
     }
     // The map is the same in every run of the task: the study's identity holds its digest.
     const auto first = std::find_if(runs.begin(), runs.end(),
-                                    [&](const StoredRun& run) { return run.row.task == task; });
-    task_reports.push_back(TaskJson(task, first->map, grippers));
+                                    [&](const StoredRun& run) { return run.row.task == name; });
+    Json task_report = TaskJson(name, first != runs.end() ? first->map : Json(), grippers);
+    if (recordings) task_report["recordings"] = tasks;
+    task_reports.push_back(std::move(task_report));
     report.tasks.push_back(std::move(summary));
+  }
+  // A failed task's rows: no seed evaluated, every other cell empty.
+  if (metrics_csv.empty() && !layout.failed.empty()) metrics_csv = "task,gripper,seeds\n";
+  const auto empty_cells = static_cast<std::size_t>(
+      std::count(metrics_csv.begin(), metrics_csv.begin() + metrics_csv.find('\n'), ',') - 2);
+  for (const Json& f : layout.failed) {
+    for (const std::string& gripper : layout.grippers) {
+      metrics_csv += f.at("task").get<std::string>() + "," + gripper + ",0" +
+                     std::string(empty_cells, ',') + "\n";
+    }
+    report.failed.push_back({f.at("task"), f.at("reason")});
   }
   const Json plots = WritePlots(report.tasks, dir);
   WriteFileAtomically(dir / "metrics.csv", metrics_csv);
@@ -318,6 +357,7 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
                       {"complete", report.present == report.expected}}},
                     {"identity", layout.identity},
                     {"tasks", task_reports},
+                    {"failed_tasks", layout.failed},
                     {"bins", BinsJson(report.bins)},
                     {"runs", run_reports},
                     {"plots", plots}};
@@ -334,7 +374,7 @@ void PrintStudyTable(const StudyReport& report) {
     return std::string(text);
   };
   for (const TaskSummary& task : report.tasks) {
-    std::printf("%s (mean ± sd over seeds)\n", task.task.c_str());
+    std::printf("%s (mean ± sd over %ss)\n", task.task.c_str(), task.repeat.c_str());
     std::printf("%-20s %5s %15s %15s %17s %17s %15s\n", "gripper", "seeds", "S", "C", "W", "W20",
                 "Q");
     for (const GripperSummary& g : task.grippers) {
@@ -343,6 +383,9 @@ void PrintStudyTable(const StudyReport& report) {
                   cell(g.W, "%.4f ± %.4f").c_str(), cell(g.W20, "%.4f ± %.4f").c_str(),
                   cell(g.Q, "%.3f ± %.3f").c_str());
     }
+  }
+  for (const auto& [task, reason] : report.failed) {
+    std::printf("%s: not evaluated: %s\n", task.c_str(), reason.c_str());
   }
   for (const BinPicks& b : report.bins) {
     std::printf("%s, %s: a part picked in %.0f %% of %zu fills, %.2f ± %.2f picks per fill\n",

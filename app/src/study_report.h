@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ge/metrics/gripper_metrics.h"
@@ -27,12 +28,16 @@ struct StudyReport {
   std::int64_t present{0};   // complete in the store
   std::vector<TaskSummary> tasks;
   std::vector<BinPicks> bins;  // per bin task and gripper; none without bins
+  std::vector<std::pair<std::string, std::string>> failed;  // (task, why it was not evaluated)
 };
 
 /// Writes `dir`/report.json, metrics.csv (per task and gripper: mean and standard deviation
-/// over seeds of S, C, W, W20 and every count), runs.csv (one row per evaluation), in a study
-/// with bins bins.csv (BinPicks), and plots/<task>.png, plots/<task>_repeats.png. Metrics are
-/// recomputed from the stored episodes. Throws InputError when the store holds no study.
+/// over seeds of S, C, W, W20 and every count; for a task file over recordings also over its
+/// recordings, under the file's task name; a task whose part was not found has a row of
+/// gripper and 0 seeds, its reason in report.json's failed_tasks), runs.csv (one row per
+/// evaluation), in a study with bins bins.csv (BinPicks), and plots/<task>.png,
+/// plots/<task>_repeats.png. Metrics are recomputed from the stored episodes. Throws InputError
+/// when the store holds no study.
 StudyReport WriteStudyReports(const store::Store& db, const std::string& store_path,
                               const std::filesystem::path& dir);
 

@@ -35,6 +35,7 @@ std::vector<StudyItem> ShardItems(const StudySpec& study, const Shard& shard) {
 std::vector<StudyItem> StudyItems(const StudySpec& study) {
   std::vector<StudyItem> items;
   for (std::size_t t = 0; t < study.tasks.size(); ++t) {
+    if (!study.tasks[t].locate_failure.empty()) continue;
     for (std::size_t g = 0; g < study.grippers.size(); ++g) {
       const int parts = study.tasks[t].bin ? BinTargets(study.tasks[t]) : 1;
       for (std::uint64_t seed : study.seeds) {
@@ -62,6 +63,7 @@ nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
       tasks[i]["recording"] = task.recording;
       tasks[i]["recording_digest"] = Hex64(FileDigest(task.recording));
     }
+    if (!task.locate_failure.empty()) tasks[i]["locate_failure"] = task.locate_failure;
     // A scanned map is more input than the task file: the scan may change under it.
     const OccupancyMap& map = study.tasks[i].environment.map;
     if (map.empty()) continue;

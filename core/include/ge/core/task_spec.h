@@ -66,6 +66,7 @@ struct TaskSpec {
   /// pose is X_WO, the others' the neighbours' it added).
   std::optional<LocateSettings> locate;
   std::vector<LocatedPart> located;
+  std::string locate_failure;  // in a study, why the part was not found: it is not evaluated
   ApproachSpec approach;
   Thresholds thresholds;
   SamplerParams sampling;
