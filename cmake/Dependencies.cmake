@@ -40,4 +40,5 @@ target_link_libraries(ge_ompl INTERFACE ${OMPL_LIBRARIES})
 # Scanned cells (scene_capture, PRIVATE). PCL's config needs MPI's C target (through VTK)
 # and the C language: ask for MPI first, and for PCL's components we use only.
 find_package(MPI REQUIRED COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation
+             kdtree search features registration)

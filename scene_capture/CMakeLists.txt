@@ -1,19 +1,26 @@
-# PCL is compiled into two TUs only (read_scan.cc: io; pcl_stages.cc: filters, segmentation).
+# PCL is compiled into three TUs only (read_scan.cc: io; pcl_stages.cc: filters, segmentation;
+# register_mesh.cc: features, registration).
 add_library(ge_scene_capture
   src/read_scan.cc
   src/pcd.cc
   src/image_header.cc
   src/pcl_stages.cc
+  src/register_mesh.cc
   src/part_removal.cc
   src/capture.cc
   src/scene_map.cc
   src/resolve_map.cc)
 add_library(ge::scene_capture ALIAS ge_scene_capture)
+# GCC 12 takes Eigen's 4-float packet loads of a Vector3f, inlined from PCL's rigid-transform
+# estimators, for reads past the vector (a false -Warray-bounds).
+set_source_files_properties(src/register_mesh.cc PROPERTIES
+                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 target_include_directories(ge_scene_capture PUBLIC include PRIVATE src)
 target_include_directories(ge_scene_capture SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ge_scene_capture PUBLIC ge::core
   PRIVATE ge::collision octomap pcl_common pcl_io pcl_filters pcl_sample_consensus
-          pcl_segmentation opencv_core opencv_imgcodecs)
+          pcl_segmentation pcl_kdtree pcl_search pcl_features pcl_registration
+          opencv_core opencv_imgcodecs)
 
 ge_add_test(ge_scene_capture_test
   test/test_scenes.cc
