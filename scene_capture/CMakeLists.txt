@@ -29,7 +29,8 @@ ge_add_test(ge_scene_capture_test
   test/depth_round_trip_test.cc
   test/part_removal_test.cc
   test/scene_map_test.cc
-  test/resolve_map_test.cc)
+  test/resolve_map_test.cc
+  test/register_mesh_test.cc)
 if(GE_BUILD_TESTS)
   target_include_directories(ge_scene_capture_test PRIVATE src test)
   target_include_directories(ge_scene_capture_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
