@@ -22,5 +22,5 @@ environment:
     voxel_mm: 5
     resolution_mm: 5
 approach: {direction: [0, 0, -1], cone_deg: 45}
-sampling: {n: 2000}
+sampling: {n: 1000}
 seed: 1
