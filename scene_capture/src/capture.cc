@@ -142,6 +142,7 @@ LevelledScan CleanAndLevel(const Scan& scan, const CaptureSettings& settings) {
   GE_DEMAND(settings.IsValid());
   LevelledScan out;
   out.source = scan.source;
+  out.voxel_size = settings.voxel_size;
   CaptureReport& r = out.report;
   out.points_W = CleanPoints(scan, settings, &r);
   const Eigen::Vector3d p_AS = scan.X_AS.translation();

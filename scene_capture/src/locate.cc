@@ -1,5 +1,5 @@
 // Finding the target part in a levelled scan: a box fitted to a cluster of the points above
-// the plane, or the part's mesh registered to them.
+// the plane, or the part's mesh registered to them (register_mesh.h).
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +13,7 @@
 #include "ge/scene_capture/scene_capture.h"
 #include "part_removal.h"
 #include "pcl_stages.h"
+#include "register_mesh.h"
 
 namespace ge::scene {
 namespace {
@@ -226,6 +227,35 @@ LocatedPart LocateBox(const LocateSettings& locate, LevelledScan* scan) {
   return fits[chosen];
 }
 
+// Up to locate.count instances of `part`, each registered to the points above the plane
+// and its points removed before the next is sought; the first must be found.
+void LocateMeshes(const LocateSettings& locate, const TriangleMesh& part, LevelledScan* scan,
+                  std::vector<LocatedPart>* located) {
+  internal::MeshRegistrationParams params;
+  if (scan->voxel_size > 0) params.voxel = scan->voxel_size;
+  params.max_rms = locate.max_rms;
+  params.min_fitness = locate.min_fitness;
+  for (int k = 0; k < locate.count; ++k) {
+    Points above;
+    for (int i : AbovePlane(scan->points_W, locate.min_height)) {
+      above.push_back(scan->points_W[static_cast<std::size_t>(i)]);
+    }
+    const internal::MeshRegistration r =
+        internal::RegisterMesh(above, part, scan->report.sensor_origin_W, params);
+    if (!r.found) {
+      if (k == 0) NotFound(*scan, "the part's mesh does not register: " + r.reason);
+      break;
+    }
+    LocatedPart& found = located->emplace_back();
+    found.shape = "mesh";
+    found.X_WO = r.X_WM;
+    found.points = r.inliers;
+    found.rms = r.rms;
+    found.fitness = r.fitness;
+    internal::RemovePartPoints({{&part, r.X_WM}}, params.inlier_distance, &scan->points_W);
+  }
+}
+
 // With `others: movable`, a box per cluster left above the plane, its points removed.
 void LocateOthers(const LocateSettings& locate, LevelledScan* scan,
                   std::vector<LocatedPart>* located) {
@@ -248,8 +278,7 @@ std::vector<LocatedPart> LocateParts(const LocateSettings& locate, const Triangl
   if (locate.fit == "box") {
     located.push_back(LocateBox(locate, scan));
   } else {
-    (void)part;
-    NotFound(*scan, "fit: mesh is not available");
+    LocateMeshes(locate, part, scan, &located);
   }
   if (locate.others == "movable") LocateOthers(locate, scan, &located);
   return located;

@@ -1,5 +1,6 @@
 #include "register_mesh.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include "ge/core/object_model.h"
 #include "ge/core/random.h"
+#include "ge/scene_capture/scene_capture.h"
 #include "part_removal.h"
 #include "pcl_stages.h"
 #include "test_scenes.h"
@@ -295,6 +297,57 @@ TEST(RegisterMeshTest, FindsNothingInAnEmptyOrTinyScene) {
       {0, 0, 0.02}, {0.01, 0, 0.02}, {0, 0.01, 0.02}, {0.01, 0.01, 0.03}, {0, 0, 0.05}};
   EXPECT_FALSE(internal::RegisterMesh(five, Dolt().mesh, kCamera.translation(), {}).found);
   EXPECT_FALSE(internal::RegisterMesh({}, TriangleMesh{}, kCamera.translation(), {}).found);
+}
+
+// locate: {fit: mesh, count: 2} on two Dolts: each is found, the first removed before the
+// second is sought; a third is not there, and the search stops at two.
+TEST(LocateMeshTest, FindsEachInstanceOnce) {
+  const std::vector<Eigen::Matrix3d> rests = RestingOrientations(Dolt());
+  ASSERT_FALSE(rests.empty());
+  const Eigen::Isometry3d a = Resting(rests[0], 0.6, -0.09, -0.02);
+  const Eigen::Isometry3d b = Resting(rests[0], -1.2, 0.1, 0.04);
+  TriangleMesh both = Placed(Dolt().mesh, a);
+  both.Append(Dolt().mesh, b);
+  LevelledScan scan;
+  scan.source = "two_dolts.pcd";
+  scan.points_W = Scan(both, kCamera, 11);
+  scan.report.sensor_origin_W = kCamera.translation();
+  scan.voxel_size = 0.005;
+  LocateSettings locate;
+  locate.fit = "mesh";
+  locate.count = 3;
+  const std::vector<LocatedPart> found = LocateParts(locate, Dolt().mesh, &scan);
+  ASSERT_EQ(found.size(), 2u);
+  for (const LocatedPart& part : found) {
+    EXPECT_EQ(part.shape, "mesh");
+    EXPECT_GE(part.fitness, locate.min_fitness);
+    EXPECT_LE(part.rms, locate.max_rms);
+    const PoseError error = std::min(
+        ErrorOf(part.X_WO, a), ErrorOf(part.X_WO, b),
+        [](const PoseError& x, const PoseError& y) { return x.translation < y.translation; });
+    EXPECT_TRUE(error.Within(0.005, 3 * kDegree))
+        << error.translation * 1e3 << " mm, " << error.rotation / kDegree << " deg";
+  }
+  EXPECT_GT((found[0].X_WO.translation() - found[1].X_WO.translation()).norm(), 0.1);
+}
+
+TEST(LocateMeshTest, APartThatDoesNotRegisterIsTheUsersError) {
+  const testing::PlacedBox box{Eigen::Vector3d(0.15, 0.1, 0.03),
+                               Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.015))};
+  LevelledScan scan;
+  scan.source = "box.pcd";
+  scan.points_W = Scan(testing::BoxesMesh({box}), kCamera, 5);
+  scan.report.sensor_origin_W = kCamera.translation();
+  LocateSettings locate;
+  locate.fit = "mesh";
+  try {
+    LocateParts(locate, Dolt().mesh, &scan);
+    FAIL() << "a box is no Dolt";
+  } catch (const PartNotFound& e) {
+    EXPECT_THAT(e.what(),
+                ::testing::StartsWith(
+                    "box.pcd: locate found no part: the part's mesh does not register: "));
+  }
 }
 
 }  // namespace

@@ -63,6 +63,7 @@ struct LevelledScan {
   std::string source;
   std::vector<Eigen::Vector3d> points_W;  // task frame W
   CaptureReport report;                   // the stages so far
+  double voxel_size{0};                   // m, the grid they were thinned on (0: none)
 };
 LevelledScan CleanAndLevel(const Scan& scan, const CaptureSettings& settings);
 
