@@ -67,7 +67,7 @@ TEST(RecordedStudy, EachFrameGetsItsRowOneRowIsOverThemAndALostPartFailsItsRow) 
       "locate: {fit: box, size: {min_mm: [400, 300, 300], max_mm: [500, 400, 400]}}\n");
   const std::string study = dir.Path("study.yaml");
   std::ofstream(study) << "name: recorded\ngrippers: [" << GE_SOURCE_DIR
-                       << "/data/grippers/wide/a_standard.yaml]\ntasks: [" << all << ", " << lost
+                       << "/data/grippers_wide/a_standard.yaml]\ntasks: [" << all << ", " << lost
                        << "]\nseeds: [1]\n";
   const testing::RunResult r =
       testing::RunTool("study " + study + " --out " + dir.Path("out") + " --quiet");
@@ -117,7 +117,7 @@ class RecordedBadInput : public ::testing::Test {
   void ExpectRefused(const std::string& task, const std::string& file, const std::string& reason) {
     const testing::RunResult r =
         testing::RunTool("evaluate --task " + task + " --gripper " + GE_SOURCE_DIR +
-                         "/data/grippers/wide/a_standard.yaml --out " + dir_.Path("out"));
+                         "/data/grippers_wide/a_standard.yaml --out " + dir_.Path("out"));
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_THAT(r.output, HasSubstr(file)) << r.output;
     EXPECT_THAT(r.output, HasSubstr(reason)) << r.output;

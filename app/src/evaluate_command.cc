@@ -23,7 +23,7 @@ constexpr char kExampleScan[] = "../shared/data/clouds/pcl_table_scene_mug_stere
 // The recorded example: the project's recorded-box task (its first frame) and wide jaws.
 constexpr char kExampleRecorded[] = "data/tasks/recorded_box.yaml";
 constexpr std::int64_t kExampleRecordedSamples = 100;  // seven jaws in under a minute
-constexpr char kExampleWideJaws[] = "data/grippers/wide";
+constexpr char kExampleWideJaws[] = "data/grippers_wide";
 
 struct EvaluateOptions : RunOptions {
   bool example{false};

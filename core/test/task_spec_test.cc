@@ -225,6 +225,92 @@ TEST_F(TaskSpecTest, BadCaptureBlocksNameTheFieldAndValue) {
   }
 }
 
+TEST_F(TaskSpecTest, ReadsLocateAndAGlobOfRecordings) {
+  dir_.Write("frames/b_depth.png", "x");
+  dir_.Write("frames/a_depth.png", "x");
+  dir_.Write("frames/camera.yaml", "x");
+  const TaskSpec task = LoadTaskFile(Task(R"(name: cell
+object: parts/cap.yaml
+locate:
+  fit: box
+  near_mm: [100, -50, 0]
+  size: {min_mm: [100, 60, 50], max_mm: [300, 200, 200]}
+  cluster_tolerance_mm: 10
+  others: movable
+environment:
+  capture: {depth: frames/*_depth.png, intrinsics: frames/camera.yaml}
+)"));
+  ASSERT_TRUE(task.locate.has_value());
+  const LocateSettings& l = *task.locate;
+  EXPECT_EQ(l.fit, "box");
+  EXPECT_TRUE(l.HasNear());
+  EXPECT_TRUE(l.near.isApprox(Eigen::Vector3d(0.1, -0.05, 0)));
+  ASSERT_TRUE(l.size.has_value());
+  EXPECT_NEAR(l.size->max().x(), 0.3, 1e-15);
+  EXPECT_NEAR(l.cluster_tolerance, 0.01, 1e-15);
+  EXPECT_EQ(l.others, "movable");
+  EXPECT_TRUE(task.X_WO.isApprox(Eigen::Isometry3d::Identity()));
+
+  // One task per recording, in sorted order, named after the file.
+  const std::vector<TaskSpec> frames = ExpandRecordings(task);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].name, "cell@a_depth");
+  EXPECT_EQ(frames[1].name, "cell@b_depth");
+  EXPECT_EQ(frames[0].environment.capture->depth, dir_.Path("frames/a_depth.png"));
+  EXPECT_EQ(frames[1].recording, dir_.Path("frames/b_depth.png"));
+  EXPECT_EQ(frames[1].template_name, "cell");
+  EXPECT_TRUE(frames[1].environment.capture->recordings.empty());
+  EXPECT_THAT([&] { SingleRecording(task); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "task.yaml:10:20: environment.capture.depth (frames/*_depth.png) matches 2 "
+                  "recordings; this command runs one")));
+  // A task without a glob is itself.
+  const TaskSpec one = LoadTaskFile(
+      Task("object: parts/cap.yaml\nobject_pose: {xyz: [0, 0, 0]}\nenvironment:\n  capture: "
+           "{depth: frames/a_depth.png, intrinsics: frames/camera.yaml}\n"));
+  EXPECT_EQ(ExpandRecordings(one).size(), 1u);
+  EXPECT_EQ(SingleRecording(one).name, "task");
+}
+
+TEST_F(TaskSpecTest, BadLocateBlocksNameTheFieldAndValue) {
+  dir_.Write("scan.pcd", "x");
+  const std::string capture = "environment:\n  capture: {cloud: scan.pcd}\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"locate: {fit: circle}\n" + capture, "locate.fit (circle) must be one of"},
+      {"locate: {count: 2}\n" + capture,
+       "locate.count (2) must be between 1 and 100, and 1 unless fit is mesh"},
+      {"locate: {fit: mesh, count: 0}\n" + capture, "locate.count (0) must be between 1"},
+      {"locate: {size: {min: [0.3, 0.1, 0.1], max: [0.2, 0.2, 0.2]}}\n" + capture,
+       "locate.size ({min: [0.3, 0.1, 0.1], max: [0.2, 0.2, 0.2]}) must have max at least min"},
+      {"locate: {min_fitness: 1.5, fit: mesh}\n" + capture, "locate.min_fitness (1.5) must be"},
+      {"locate: {cluster_tolerance_mm: 0}\n" + capture,
+       "locate.cluster_tolerance_mm (0) must be positive"},
+      {"locate: {others: glued}\n" + capture, "locate.others (glued) must be one of"},
+      {"locate: {fit: box}\nobject_pose: {xyz: [0, 0, 0]}\n" + capture,
+       "task.yaml:3:14: object_pose ({xyz: [0, 0, 0]}) must be left out: locate finds the part"},
+      {"locate: {fit: box}\n",
+       "task.yaml:2:9: locate ({fit: box}) must come with a scan to find the part in"},
+      {"object_pose: {xyz: [0, 0, 0]}\nenvironment:\n  capture: {cloud: scans/*.pcd}\n",
+       "environment.capture.cloud (scans/*.pcd) matches no file"},
+  };
+  for (const auto& [body, message] : cases) {
+    const std::string path = Task("object: parts/cap.yaml\n" + body);
+    EXPECT_THAT([&] { LoadTaskFile(path); }, ThrowsMessage<InputError>(HasSubstr(message))) << body;
+    EXPECT_THAT([&] { LoadTaskFile(path); }, ThrowsMessage<InputError>(HasSubstr("task.yaml:")))
+        << body;
+  }
+}
+
+TEST_F(TaskSpecTest, IntrinsicsMayGiveTheImageSize) {
+  const CameraIntrinsics k = LoadIntrinsicsFile(
+      dir_.Write("k.yaml", "fx: 525\nfy: 525\ncx: 320\ncy: 240\nwidth: 640\nheight: 480\n"));
+  EXPECT_EQ(k.width, 640);
+  EXPECT_EQ(k.height, 480);
+  const std::string bad = dir_.Write("k.yaml", "fx: 5\nfy: 5\ncx: 3\ncy: 2\nwidth: -4\n");
+  EXPECT_THAT([&] { LoadIntrinsicsFile(bad); },
+              ThrowsMessage<InputError>(HasSubstr("k.yaml:5:8: width (-4) must be a number")));
+}
+
 TEST_F(TaskSpecTest, ABinBecomesItsWallsFloorAndPart) {
   const std::string path = Task(
       "bin:\n  inner_mm: [300, 200, 150]\n  wall_mm: 10\n  pose: {xyz_mm: [0, 0, 10]}\n"

@@ -4,6 +4,6 @@
 # mean and sd over the frames.
 #   gripper-eval study data/studies/recorded_box.yaml --out out/recorded_box
 name: recorded_box
-grippers: [../grippers/wide/*.yaml]
+grippers: [../grippers_wide/*.yaml]
 tasks: [../tasks/recorded_box.yaml]
 seeds: [1]
