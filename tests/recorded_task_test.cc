@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -109,6 +111,31 @@ TEST(RecordedStudy, EachFrameGetsItsRowOneRowIsOverThemAndALostPartFailsItsRow) 
   EXPECT_GT(located[0]["size_m"][0].get<double>(), 0.15);
   EXPECT_EQ(report["tasks"][3]["task"], "box");
   EXPECT_EQ(report["tasks"][3]["recordings"].size(), 3u);
+}
+
+// The box drawn over the colour frame: red edges where the box stands (about x 360-510,
+// y 175-325 in the 640 x 480 image), none over the laptop to its left.
+TEST(RecordedCapture, DrawsTheFoundBoxOverTheColourImage) {
+  testing::TempDir dir;
+  const std::string frame = std::string(kFrames) + "frame_20121214T142255.814212";
+  const testing::RunResult r = testing::RunTool(
+      "capture --task " + RecordedTask(dir, "box", "frame_*_depth.tiff") + " --depth " + frame +
+      "_depth.tiff --intrinsics " + kFrames + "intrinsics.yaml --out " + dir.Path("map.bt") +
+      " --picture " + dir.Path("box.png") + " --colour " + frame + "_rgb.tiff");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("located target box"));
+  const cv::Mat image = cv::imread(dir.Path("box.png"));
+  ASSERT_EQ(image.cols, 640);
+  int on_box = 0, elsewhere = 0;
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(v, u);
+      if (!(p[2] > 200 && p[1] < 60 && p[0] < 60)) continue;
+      (u >= 340 && u <= 530 && v >= 160 && v <= 340 ? on_box : elsewhere)++;
+    }
+  }
+  EXPECT_GT(on_box, 500);
+  EXPECT_LT(elsewhere, 20);
 }
 
 class RecordedBadInput : public ::testing::Test {

@@ -2,6 +2,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "commands.h"
 #include "ge/core/error.h"
@@ -21,6 +24,8 @@ struct CaptureOptions {
   double resolution{0};             // m, when given
   CLI::Option* resolution_option{nullptr};
   std::string out;
+  std::string picture;  // the located parts drawn over the recording (a depth image's camera)
+  std::string colour;   // the image to draw on: default the depth image, in grey
 };
 
 std::string Number(double x) {
@@ -102,9 +107,56 @@ void PrintReport(const CaptureSettings& s, const scene::CaptureReport& r) {
   PrintStage("map voxels", r.occupied_voxels, note);
 }
 
+// The located parts' boxes (a registered part's: its mesh's bounds) drawn through the depth
+// camera `k` over `colour`, or over the depth image itself: the target red, others orange.
+void DrawLocated(const std::vector<LocatedPart>& located, const TriangleMesh& part,
+                 const scene::LevelledScan& levelled, const scene::Scan& scan,
+                 const CaptureSettings& settings, const CaptureOptions& options) {
+  if (settings.depth.empty()) {
+    ThrowInputError({"command line"}, "--picture draws through a depth camera: give a depth image");
+  }
+  const std::string& background = options.colour.empty() ? settings.depth : options.colour;
+  cv::Mat image = cv::imread(background, cv::IMREAD_UNCHANGED);
+  if (image.empty()) ThrowInputError({background}, "unreadable image");
+  if (image.depth() != CV_8U) {
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(image, &lo, &hi);
+    image.convertTo(image, CV_8U, hi > 0 ? 255.0 / hi : 1.0);
+  }
+  if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
+  const CameraIntrinsics k = LoadIntrinsicsFile(settings.intrinsics);
+  const Eigen::Isometry3d X_SW = scan.X_AS.inverse() * levelled.report.X_WA.inverse();
+  for (std::size_t i = 0; i < located.size(); ++i) {
+    const LocatedPart& p = located[i];
+    const Eigen::AlignedBox3d box =
+        p.shape == "box" ? Eigen::AlignedBox3d(-p.size / 2, p.size / 2) : part.Bounds();
+    std::vector<cv::Point> corners;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d q =
+          X_SW * p.X_WO * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+      corners.emplace_back(static_cast<int>(std::lround(k.fx * q.x() / q.z() + k.cx)),
+                           static_cast<int>(std::lround(k.fy * q.y() / q.z() + k.cy)));
+    }
+    const cv::Scalar colour = i == 0 ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 160, 255);
+    for (int a = 0; a < 8; ++a) {
+      for (int b : {a | 1, a | 2, a | 4}) {
+        if (b != a) cv::line(image, corners[a], corners[b], colour, 2, cv::LINE_AA);
+      }
+    }
+  }
+  if (!cv::imwrite(options.picture, image)) {
+    ThrowInputError({options.picture}, "cannot be written");
+  }
+  std::printf("-> %s\n", options.picture.c_str());
+}
+
 void RunCapture(const CaptureOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  TaskSpec task = SingleRecording(LoadTaskFile(options.task));
+  TaskSpec task = LoadTaskFile(options.task);
+  // A scan named on the command line replaces the task's, and any glob of recordings.
+  const bool named = !options.cloud.empty() || !options.depth.empty();
+  if (named && task.environment.capture) task.environment.capture->recordings.clear();
+  task = SingleRecording(task);
   const CaptureSettings settings = SettingsFor(options, task);
   const scene::Scan scan = scene::ReadScan(settings);
   std::printf("capture of %s for task %s\n", scan.source.c_str(), task.name.c_str());
@@ -112,6 +164,10 @@ void RunCapture(const CaptureOptions& options) {
   if (task.locate) {
     scene::PlaceLocatedParts(scene::LocateParts(*task.locate, task.object.mesh, &levelled), &task);
     PrintLocated(task.located);
+  }
+  if (!options.picture.empty()) {
+    if (!task.locate) ThrowInputError({options.task}, "--picture draws what locate: finds");
+    DrawLocated(task.located, task.object.mesh, levelled, scan, settings, options);
   }
   scene::CaptureReport report;
   const scene::SceneMap map =
@@ -147,6 +203,12 @@ void AddCaptureCommand(CLI::App* app) {
       cmd->add_option("--resolution", options->resolution,
                       "the map's finest cell in m (default: the task's, else 0.005)");
   cmd->add_option("--out", options->out, "the map to write (.bt)")->required();
+  cmd->add_option("--picture", options->picture,
+                  "PNG: the parts the task's locate: found, drawn as boxes through the depth "
+                  "camera (the target red, the others orange)");
+  cmd->add_option("--colour", options->colour,
+                  "the image --picture draws on, registered with the depth image (default: "
+                  "the depth image in grey)");
   cmd->callback([options] { RunCapture(*options); });
 }
 
