@@ -16,27 +16,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pcl_points.h"
+
 namespace ge::scene::internal {
-namespace {
-
-pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const Points& points) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->reserve(points.size());
-  for (const Eigen::Vector3d& p : points) {
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                   static_cast<float>(p.z())));
-  }
-  return cloud;
-}
-
-Points FromPcl(const pcl::PointCloud<pcl::PointXYZ>& cloud) {
-  Points points;
-  points.reserve(cloud.size());
-  for (const pcl::PointXYZ& p : cloud) points.emplace_back(p.x, p.y, p.z);
-  return points;
-}
-
-}  // namespace
 
 void SilencePcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
 

@@ -21,6 +21,7 @@
 #include "ge/collision/ray_caster.h"
 #include "ge/core/error.h"
 #include "ge/core/random.h"
+#include "pcl_points.h"
 
 namespace ge::scene::internal {
 namespace {
@@ -86,16 +87,6 @@ Surface SampleSurface(const TriangleMesh& mesh, double voxel, std::uint64_t seed
     }
   }
   return s;
-}
-
-pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const Points& points) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->reserve(points.size());
-  for (const Eigen::Vector3d& p : points) {
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                   static_cast<float>(p.z())));
-  }
-  return cloud;
 }
 
 // Points with PCL's normals (within `radius`), each turned to agree with `facing(i)`; the
