@@ -41,8 +41,9 @@ void ReadStore(const std::string& path) {
   }
 }
 
+// The principal point at the corner lies in every image: any size is back-projected.
 void ReadDepth(const std::string& path) {
-  ge::scene::ReadDepthImage(path, ge::CameraIntrinsics{525, 525, 319.5, 239.5});
+  ge::scene::ReadDepthImage(path, ge::CameraIntrinsics{525, 525, 0, 0});
 }
 
 const std::map<std::string, Reader>& Readers() {
