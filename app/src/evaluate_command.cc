@@ -123,7 +123,8 @@ TaskSpec LoadEvaluateTask(const EvaluateOptions& options) {
                     "give one of --example, --example-scan and --example-recorded");
   }
   if (example && (!options.task.empty() || !options.gripper.empty())) {
-    ThrowInputError({"command line"}, "the examples take no --task or --gripper");
+    ThrowInputError({"command line"},
+                    "--example, --example-scan and --example-recorded take no --task or --gripper");
   }
   if (!example && (options.task.empty() || options.gripper.empty() || options.out.empty())) {
     ThrowInputError({"command line"}, "evaluate needs --task, --gripper and --out (or --example)");

@@ -315,7 +315,9 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;
   for (const std::string& task : layout.tasks) groups.push_back({task, {task}});
   groups.insert(groups.end(), layout.templates.begin(), layout.templates.end());
-  for (const auto& [name, tasks] : groups) {
+  for (const auto& group : groups) {
+    const std::string& name = group.first;
+    const std::vector<std::string>& tasks = group.second;
     const std::vector<GripperResult> grippers = SummarizeTask(tasks, layout, runs);
     if (grippers.empty()) continue;
     TaskSummary summary{name, {}};

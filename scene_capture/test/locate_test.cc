@@ -40,8 +40,10 @@ LevelledScan ScanOf(const std::vector<testing::PlacedBox>& boxes) {
   for (int i = 0; i < 160 * 120; ++i) {
     const double z = depth[static_cast<std::size_t>(i)];
     if (z <= 0) continue;
-    const Eigen::Vector3d p_C((i % 160 - kCamera.cx) * z / kCamera.fx,
-                              (i / 160 - kCamera.cy) * z / kCamera.fy, z);
+    const int row = i / 160;
+    const double u = i % 160, v = row;
+    const Eigen::Vector3d p_C((u - kCamera.cx) * z / kCamera.fx, (v - kCamera.cy) * z / kCamera.fy,
+                              z);
     scan.points_W.push_back(X_WC * p_C);
   }
   scan.report.sensor_origin_W = X_WC.translation();
