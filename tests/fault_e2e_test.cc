@@ -25,13 +25,14 @@ using testing::ReadFile;
 using testing::RunTool;
 namespace fs = std::filesystem;
 
-// 2 grippers x 1 task x 2 seeds: four evaluations, each finished (or not) on its own.
+// 2 grippers x 1 task x 2 seeds: four evaluations, each finished (or not) on its own; 5
+// perturbed copies a run, since the store and the runs are what is checked here.
 std::string SmallStudy(const testing::TempDir& dir) {
   const std::string data = std::string(GE_SOURCE_DIR) + "/data";
   return dir.Write("small.yaml", "name: small\ngrippers: [" + data + "/grippers/a_standard.yaml, " +
                                      data + "/grippers/c_flat.yaml]\ntasks: [" + data +
                                      "/tasks/table_cylinders.yaml]\nseeds: 2\noverrides: "
-                                     "{samples: 30}\n");
+                                     "{samples: 30, robustness: 5}\n");
 }
 
 // The evaluations the store holds as complete (0 while there is no store).

@@ -23,13 +23,14 @@ using testing::StoredEpisodes;
 using testing::WaitForEpisodes;
 namespace fs = std::filesystem;
 
+// 2 grippers x 1 task x 2 seeds, 5 perturbed copies a run (the runs are what is checked).
 std::string SmallStudy(const testing::TempDir& dir, int samples) {
   const std::string data = std::string(GE_SOURCE_DIR) + "/data";
   return dir.Write("small.yaml",
                    "name: small\ngrippers: [" + data + "/grippers/a_standard.yaml, " + data +
                        "/grippers/c_flat.yaml]\ntasks: [" + data +
                        "/tasks/table_cylinders.yaml]\nseeds: 2\noverrides: {samples: " +
-                       std::to_string(samples) + "}\n");
+                       std::to_string(samples) + ", robustness: 5}\n");
 }
 
 TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {

@@ -1,9 +1,12 @@
 #include "ge/core/study_spec.h"
 
+#include <algorithm>
+#include <climits>
 #include <filesystem>
 #include <set>
 
 #include "ge/core/gripper_file.h"
+#include "ge/core/quality_params.h"
 #include "study_input.h"
 #include "yaml_input.h"
 
@@ -40,6 +43,16 @@ StudySpec LoadStudyFile(const std::string& path) {
   study.name = in.String("name", std::filesystem::path(path).stem().string());
   if (std::optional<internal::MapReader> o = in.MaybeMap("overrides")) {
     if (o->Has("samples")) study.samples = internal::ReadSampleCount(*o, "samples");
+    if (o->Has("robustness")) {
+      // robustness.n's own rule; a value past int's range is out of it either way.
+      const std::int64_t n = o->Integer("robustness", std::nullopt);
+      RobustnessParams robustness;
+      robustness.n = static_cast<int>(std::clamp<std::int64_t>(n, -1, INT_MAX));
+      if (const auto* bad = FirstInvalidField(RobustnessParams::Spec(), robustness)) {
+        o->Fail("robustness", bad->info.must);
+      }
+      study.robustness = n;
+    }
     o->Finish();
   }
   internal::ReadFiles<GripperDesign>(
@@ -49,8 +62,9 @@ StudySpec LoadStudyFile(const std::string& path) {
       in, "tasks", "a study", LoadTaskFile, [](const TaskSpec& t) { return t.name; },
       &study.task_files, &study.tasks);
   ExpandTaskRecordings(&study);
-  if (study.samples) {
-    for (TaskSpec& task : study.tasks) task.sampling.n = *study.samples;
+  for (TaskSpec& task : study.tasks) {
+    if (study.samples) task.sampling.n = *study.samples;
+    if (study.robustness) task.robustness.n = static_cast<int>(*study.robustness);
   }
   study.seeds = internal::ReadSeeds(in);
   in.Finish();

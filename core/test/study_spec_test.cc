@@ -27,7 +27,7 @@ TEST_F(StudySpecTest, ExpandsGlobsInOrderAndAppliesTheOverrides) {
       LoadStudyFile(Study("name: small\ngrippers: ['" + kData + "/grippers/[cg]_*.yaml', " + kData +
                           "/grippers/a_standard.yaml]\ntasks: [" + kData +
                           "/tasks/table_cylinders.yaml]\nseeds: 3\n"
-                          "overrides: {samples: 120}\n"));
+                          "overrides: {samples: 120, robustness: 7}\n"));
   EXPECT_EQ(study.name, "small");
   ASSERT_EQ(study.grippers.size(), 3u);
   EXPECT_EQ(study.grippers[0].name, "c_flat");
@@ -36,6 +36,8 @@ TEST_F(StudySpecTest, ExpandsGlobsInOrderAndAppliesTheOverrides) {
   ASSERT_EQ(study.tasks.size(), 1u);
   EXPECT_EQ(study.tasks[0].sampling.n, 120);
   EXPECT_EQ(study.samples, 120);
+  EXPECT_EQ(study.tasks[0].robustness.n, 7);
+  EXPECT_EQ(study.robustness, 7);
   EXPECT_THAT(study.seeds, ElementsAre(1u, 2u, 3u));
 }
 
@@ -94,7 +96,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"grippers: [$DATA/grippers/a_standard.yaml]\n"
                  "tasks: [$DATA/tasks/table_cylinders.yaml]\nseeds: 1\n"
                  "overrides: {samples: -5}\n",
-                 "4:22: overrides.samples (-5) must be between 1 and 10000000"}));
+                 "4:22: overrides.samples (-5) must be between 1 and 10000000"},
+        BadStudy{"grippers: [$DATA/grippers/a_standard.yaml]\n"
+                 "tasks: [$DATA/tasks/table_cylinders.yaml]\nseeds: 1\n"
+                 "overrides: {robustness: -1}\n",
+                 "4:25: overrides.robustness (-1) must be between 0 and 1000000"}));
 
 TEST_F(StudySpecTest, ABadGripperFileIsBlamedOnItsOwnLine) {
   const std::string gripper = dir_.Write("bad.yaml", "name: bad\njaw: {length_mm: -100}\n");

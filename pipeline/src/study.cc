@@ -75,11 +75,15 @@ nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
     }
     tasks[i]["map_digest"] = Hex64(h.value());
   }
-  return {{"name", study.name},
-          {"grippers", entries(study.grippers, study.gripper_files)},
-          {"tasks", tasks},
-          {"seeds", study.seeds},
-          {"samples", study.samples ? nlohmann::ordered_json(*study.samples) : nullptr}};
+  nlohmann::ordered_json identity = {
+      {"name", study.name},
+      {"grippers", entries(study.grippers, study.gripper_files)},
+      {"tasks", tasks},
+      {"seeds", study.seeds},
+      {"samples", study.samples ? nlohmann::ordered_json(*study.samples) : nullptr}};
+  // Only when given, so that the stores of studies without it keep their identity.
+  if (study.robustness) identity["robustness"] = *study.robustness;
+  return identity;
 }
 
 void ClaimStore(store::Store* db, const std::string& path, const nlohmann::ordered_json& identity) {

@@ -17,7 +17,8 @@ namespace ge {
 ///   grippers: [../grippers/*.yaml]   # files or globs, relative to the study file
 ///   tasks: [../tasks/belt_rotorcap.yaml, ../tasks/table_cylinders.yaml]
 ///   seeds: 10                        # seeds 1..10, or a list: [1, 7, 42]
-///   overrides: {samples: 2000}       # optional: sampling.n of every task
+///   overrides: {samples: 2000, robustness: 10}  # optional: sampling.n and robustness.n
+///                                               # of every task
 struct StudySpec {
   std::string source;  // the study file
   std::string name;
@@ -26,7 +27,8 @@ struct StudySpec {
   std::vector<std::string> task_files;
   std::vector<TaskSpec> tasks;  // with the overrides applied; names unique
   std::vector<std::uint64_t> seeds;
-  std::optional<std::int64_t> samples;  // the override, when given
+  std::optional<std::int64_t> samples;     // the overrides, when given
+  std::optional<std::int64_t> robustness;  // (robustness.n: the perturbed copies)
 };
 
 /// Loads a study file and every gripper and task it names. Throws InputError naming the
