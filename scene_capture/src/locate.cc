@@ -285,7 +285,8 @@ std::vector<LocatedPart> LocateParts(const LocateSettings& locate, const Triangl
 }
 
 void PlaceLocatedParts(std::vector<LocatedPart> located, TaskSpec* task) {
-  GE_DEMAND(!located.empty());
+  // Once per task: a second call would add the neighbours again.
+  GE_DEMAND(!located.empty() && task->located.empty());
   const ObjectModel part = task->object;
   const auto model = [&part](const LocatedPart& p, const std::string& name) {
     if (p.shape != "box") return part;
