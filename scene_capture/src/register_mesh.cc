@@ -39,6 +39,9 @@ constexpr int kIterations = 2500;
 constexpr float kViewInlierFraction = 0.3f;
 // The coarse poses (the best-judged) ICP refines.
 constexpr std::size_t kRefined = 3;
+// The radii of the normals and of the FPFH features, in voxels.
+constexpr double kNormalRadius = 2;
+constexpr double kFeatureRadius = 5;
 
 // The surface samples of the mesh, in M: the dense draws score a pose (their spacing,
 // voxel / 4, adds little to a distance), the sparse ones (the first draw in each voxel) are
@@ -323,6 +326,74 @@ std::mutex& RandMutex() {
   return mutex;
 }
 
+// Coarse poses: each side's samples matched to the scene's by FPFH, triples whose edge
+// lengths disagree rejected before the pose is scored; each side's best pose judged as it
+// lands. The sides are seen from kViews directions at the scene's `range` from centre_M.
+std::vector<Fit> CoarseFits(const Surface& surface, const collision::RayCaster& caster,
+                            const Judge& judge,
+                            const std::pair<Cloud::Ptr, Features::Ptr>& scene_described,
+                            const Eigen::Vector3d& centre_M, double range,
+                            const MeshRegistrationParams& params) {
+  const auto& [scene, scene_features] = scene_described;
+  const double normal_radius = kNormalRadius * params.voxel;
+  const double feature_radius = kFeatureRadius * params.voxel;
+  std::vector<Fit> coarse;
+  const std::lock_guard<std::mutex> lock(RandMutex());
+  std::srand(static_cast<unsigned>(params.seed));
+  for (const Eigen::Vector3d& direction : SphereDirections(kViews)) {
+    const Eigen::Vector3d s_M = centre_M + range * direction;
+    Points seen;
+    for (const int i : VisibleSamples(surface, caster, s_M)) seen.push_back(surface.points[i]);
+    if (seen.size() < kMinScenePoints) continue;
+    const auto [model, model_features] =
+        Describe(seen, normal_radius, feature_radius,
+                 [&](std::size_t i) { return Eigen::Vector3d(s_M - seen[i]); });
+    if (model->size() < kMinScenePoints) continue;
+    pcl::SampleConsensusPrerejective<pcl::PointNormal, pcl::PointNormal, pcl::FPFHSignature33>
+        ransac;
+    ransac.setInputSource(model);
+    ransac.setSourceFeatures(model_features);
+    ransac.setInputTarget(scene);
+    ransac.setTargetFeatures(scene_features);
+    ransac.setMaximumIterations(kIterations);
+    ransac.setNumberOfSamples(3);
+    ransac.setCorrespondenceRandomness(5);
+    ransac.setSimilarityThreshold(0.9f);
+    ransac.setMaxCorrespondenceDistance(params.inlier_distance);
+    ransac.setInlierFraction(kViewInlierFraction);
+    Cloud aligned;
+    ransac.align(aligned);
+    if (ransac.hasConverged()) coarse.push_back(judge(ToIsometry(ransac.getFinalTransformation())));
+  }
+  return coarse;
+}
+
+// The registration of the best fit: found, or why not by the acceptance limits.
+MeshRegistration Judged(const Fit& best, const MeshRegistrationParams& params) {
+  MeshRegistration result;
+  result.X_WM = best.X_WM;
+  result.inliers = best.inliers;
+  result.rms = best.rms;
+  result.fitness = best.fitness();
+  if (result.inliers == 0) {
+    result.reason = "the best fit leaves no scene point within " +
+                    Millimetres(params.inlier_distance) + " of the part";
+  } else if (result.rms > params.max_rms) {
+    result.reason =
+        "the best fit leaves RMS " + Millimetres(result.rms) + " > " + Millimetres(params.max_rms);
+  } else if (result.fitness < params.min_fitness) {
+    char text[96];
+    std::snprintf(text, sizeof text, "the best fit matches %.0f%% of the part's visible surface",
+                  100 * result.fitness);
+    result.reason = std::string(text) + " (" +
+                    std::to_string(static_cast<int>(std::lround(100 * params.min_fitness))) +
+                    "% needed)";
+  } else {
+    result.found = true;
+  }
+  return result;
+}
+
 }  // namespace
 
 MeshRegistration RegisterMesh(const Points& scene_W, const TriangleMesh& mesh,
@@ -342,10 +413,8 @@ MeshRegistration RegisterMesh(const Points& scene_W, const TriangleMesh& mesh,
   }
   SilencePcl();
 
-  const double normal_radius = 2 * params.voxel;
-  const double feature_radius = 5 * params.voxel;
   const auto [scene, scene_features] =
-      Describe(scene_W, normal_radius, feature_radius,
+      Describe(scene_W, kNormalRadius * params.voxel, kFeatureRadius * params.voxel,
                [&](std::size_t i) { return Eigen::Vector3d(sensor_W - scene_W[i]); });
   if (scene->size() < kMinScenePoints) {
     result.reason =
@@ -362,40 +431,8 @@ MeshRegistration RegisterMesh(const Points& scene_W, const TriangleMesh& mesh,
   const collision::RayCaster caster(mesh);
   const Judge judge(scene_W, surface, caster, sensor_W, params.inlier_distance);
 
-  // Coarse: each side's samples matched to the scene's by FPFH, triples whose edge lengths
-  // disagree rejected before the pose is scored; each side's best pose judged as it lands.
-  std::vector<Fit> coarse;
-  {
-    const std::lock_guard<std::mutex> lock(RandMutex());
-    std::srand(static_cast<unsigned>(params.seed));
-    for (const Eigen::Vector3d& direction : SphereDirections(kViews)) {
-      const Eigen::Vector3d s_M = centre_M + range * direction;
-      Points seen;
-      for (const int i : VisibleSamples(surface, caster, s_M)) seen.push_back(surface.points[i]);
-      if (seen.size() < kMinScenePoints) continue;
-      const auto [model, model_features] =
-          Describe(seen, normal_radius, feature_radius,
-                   [&](std::size_t i) { return Eigen::Vector3d(s_M - seen[i]); });
-      if (model->size() < kMinScenePoints) continue;
-      pcl::SampleConsensusPrerejective<pcl::PointNormal, pcl::PointNormal, pcl::FPFHSignature33>
-          ransac;
-      ransac.setInputSource(model);
-      ransac.setSourceFeatures(model_features);
-      ransac.setInputTarget(scene);
-      ransac.setTargetFeatures(scene_features);
-      ransac.setMaximumIterations(kIterations);
-      ransac.setNumberOfSamples(3);
-      ransac.setCorrespondenceRandomness(5);
-      ransac.setSimilarityThreshold(0.9f);
-      ransac.setMaxCorrespondenceDistance(params.inlier_distance);
-      ransac.setInlierFraction(kViewInlierFraction);
-      Cloud aligned;
-      ransac.align(aligned);
-      if (ransac.hasConverged())
-        coarse.push_back(judge(ToIsometry(ransac.getFinalTransformation())));
-    }
-  }
-
+  const std::vector<Fit> coarse =
+      CoarseFits(surface, caster, judge, {scene, scene_features}, centre_M, range, params);
   if (coarse.empty()) {
     result.reason = "no side of the part matches the scene";
     return result;
@@ -403,13 +440,14 @@ MeshRegistration RegisterMesh(const Points& scene_W, const TriangleMesh& mesh,
 
   // Fine: the most promising coarse poses refined by ICP, and judged again. A part sinking
   // below the supporting plane is not where it lies.
-  std::sort(coarse.begin(), coarse.end(),
+  std::vector<Fit> promising = coarse;
+  std::sort(promising.begin(), promising.end(),
             [](const Fit& a, const Fit& b) { return a.score > b.score; });
-  coarse.resize(std::min<std::size_t>(coarse.size(), kRefined));
+  promising.resize(std::min<std::size_t>(promising.size(), kRefined));
   Refiner refine(scene_W, surface, mesh, params.inlier_distance);
   Fit best;
   bool any = false;
-  for (const Fit& candidate : coarse) {
+  for (const Fit& candidate : promising) {
     const Fit fit = judge(refine(candidate.X_WM));
     if (fit.sunk > params.inlier_distance) continue;
     if (!any || fit.score > best.score) best = fit, any = true;
@@ -419,28 +457,7 @@ MeshRegistration RegisterMesh(const Points& scene_W, const TriangleMesh& mesh,
                     " below the supporting plane";
     return result;
   }
-  result.X_WM = best.X_WM;
-  result.inliers = best.inliers;
-  result.rms = best.rms;
-  result.fitness = best.fitness();
-
-  if (result.inliers == 0) {
-    result.reason = "the best fit leaves no scene point within " +
-                    Millimetres(params.inlier_distance) + " of the part";
-  } else if (result.rms > params.max_rms) {
-    result.reason =
-        "the best fit leaves RMS " + Millimetres(result.rms) + " > " + Millimetres(params.max_rms);
-  } else if (result.fitness < params.min_fitness) {
-    char text[96];
-    std::snprintf(text, sizeof text, "the best fit matches %.0f%% of the part's visible surface",
-                  100 * result.fitness);
-    result.reason = std::string(text) + " (" +
-                    std::to_string(static_cast<int>(std::lround(100 * params.min_fitness))) +
-                    "% needed)";
-  } else {
-    result.found = true;
-  }
-  return result;
+  return Judged(best, params);
 }
 
 }  // namespace ge::scene::internal
