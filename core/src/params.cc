@@ -1,6 +1,7 @@
 #include "ge/core/params.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace ge {
@@ -28,6 +29,12 @@ std::string FormatNumber(double x) {
 
 std::string FormatVector(const Eigen::Vector3d& v) {
   return "[" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + "]";
+}
+
+std::string FormatSizeMm(const Eigen::Vector3d& v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.0f x %.0f x %.0f mm", 1e3 * v.x(), 1e3 * v.y(), 1e3 * v.z());
+  return text;
 }
 
 std::string FormatBox(const std::optional<Eigen::AlignedBox3d>& box) {

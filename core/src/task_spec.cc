@@ -145,12 +145,7 @@ void CheckFillFits(MapReader& bin_in, MapReader& fill_in, const BinSpec& bin,
   Eigen::Vector3d inner = bin.params.inner;
   std::sort(part_size.data(), part_size.data() + 3);
   std::sort(inner.data(), inner.data() + 3);
-  const auto mm = [](const Eigen::Vector3d& v) {
-    char text[80];
-    std::snprintf(text, sizeof text, "%.0f x %.0f x %.0f mm", 1e3 * v.x(), 1e3 * v.y(),
-                  1e3 * v.z());
-    return std::string(text);
-  };
+  const auto mm = internal::FormatSizeMm;
   bin_in.Require((part_size.array() <= inner.array()).all(), "inner",
                  "hold the part (the bin is " + mm(bin.params.inner) +
                      " inside; the part's bounding box is " + mm(bounds.sizes()) + ")");

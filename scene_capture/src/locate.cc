@@ -3,13 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "ge/core/error.h"
 #include "ge/core/object_model.h"
+#include "ge/core/params.h"
 #include "ge/scene_capture/scene_capture.h"
 #include "part_removal.h"
 #include "pcl_stages.h"
@@ -139,12 +139,6 @@ LocatedPart BoxPart(const Points& points_W, const std::vector<int>& cluster) {
   return part;
 }
 
-std::string Millimetres(const Eigen::Vector3d& v) {
-  char text[96];
-  std::snprintf(text, sizeof text, "%.0f x %.0f x %.0f mm", 1e3 * v.x(), 1e3 * v.y(), 1e3 * v.z());
-  return text;
-}
-
 bool FitsSize(const LocateSettings& locate, const Eigen::Vector3d& size) {
   if (!locate.size) return true;
   return (size.array() >= locate.size->min().array()).all() &&
@@ -160,14 +154,18 @@ std::vector<int> AbovePlane(const Points& points_W, double min_height) {
   return above;
 }
 
+Points Subset(const Points& points, const std::vector<int>& indices) {
+  Points subset;
+  subset.reserve(indices.size());
+  for (int i : indices) subset.push_back(points[static_cast<std::size_t>(i)]);
+  return subset;
+}
+
 // The clusters of the points `above` (indices into points_W), as indices into points_W.
 std::vector<std::vector<int>> Clusters(const Points& points_W, const std::vector<int>& above,
                                        const LocateSettings& locate) {
-  Points subset;
-  subset.reserve(above.size());
-  for (int i : above) subset.push_back(points_W[static_cast<std::size_t>(i)]);
-  std::vector<std::vector<int>> clusters =
-      internal::EuclideanClusters(subset, locate.cluster_tolerance, locate.min_points);
+  std::vector<std::vector<int>> clusters = internal::EuclideanClusters(
+      Subset(points_W, above), locate.cluster_tolerance, locate.min_points);
   for (std::vector<int>& cluster : clusters) {
     for (int& i : cluster) i = above[static_cast<std::size_t>(i)];
   }
@@ -216,11 +214,12 @@ LocatedPart LocateBox(const LocateSettings& locate, LevelledScan* scan) {
   if (chosen == clusters.size()) {
     std::string seen;
     for (std::size_t c = 0; c < std::min<std::size_t>(fits.size(), 5); ++c) {
-      seen += (c ? "; " : "") + Millimetres(fits[c].size) + " (" + std::to_string(fits[c].points) +
-              " points)";
+      seen += (c ? "; " : "") + ge::internal::FormatSizeMm(fits[c].size) + " (" +
+              std::to_string(fits[c].points) + " points)";
     }
-    NotFound(*scan, "no cluster's box lies within locate.size (" + Millimetres(locate.size->min()) +
-                        " to " + Millimetres(locate.size->max()) + "); the largest of the " +
+    NotFound(*scan, "no cluster's box lies within locate.size (" +
+                        ge::internal::FormatSizeMm(locate.size->min()) + " to " +
+                        ge::internal::FormatSizeMm(locate.size->max()) + "); the largest of the " +
                         std::to_string(clusters.size()) + " clusters are " + seen);
   }
   RemoveIndices(clusters[chosen], &scan->points_W);
@@ -236,10 +235,7 @@ void LocateMeshes(const LocateSettings& locate, const TriangleMesh& part, Levell
   params.max_rms = locate.max_rms;
   params.min_fitness = locate.min_fitness;
   for (int k = 0; k < locate.count; ++k) {
-    Points above;
-    for (int i : AbovePlane(scan->points_W, locate.min_height)) {
-      above.push_back(scan->points_W[static_cast<std::size_t>(i)]);
-    }
+    const Points above = Subset(scan->points_W, AbovePlane(scan->points_W, locate.min_height));
     const internal::MeshRegistration r =
         internal::RegisterMesh(above, part, scan->report.sensor_origin_W, params);
     if (!r.found) {

@@ -90,6 +90,8 @@ using Check = typename NoDeduce<bool (*)(const P&)>::type;
 
 std::string FormatNumber(double x);
 std::string FormatVector(const Eigen::Vector3d& v);
+/// A size in metres as messages give it: "100 x 20 x 25 mm".
+std::string FormatSizeMm(const Eigen::Vector3d& v);
 std::string FormatBox(const std::optional<Eigen::AlignedBox3d>& box);
 std::string ChoiceMust(const std::vector<std::string>& choices);
 /// The key as it names the field in a message: `key_deg` for an angle, else `key`.
