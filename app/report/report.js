@@ -196,6 +196,9 @@
 
     app.appendChild(buildHeader(tasks));
     if ((data.failed_tasks || []).length) app.appendChild(buildFailed(data.failed_tasks));
+    linked.title = el('h2', null);
+    linked.section = el('section', {class: 'ge-linked', id: 'ge-viewer-slot-linked', hidden: true}, [linked.title]);
+    app.appendChild(linked.section);
     tasks.forEach(function (t, ti) { app.appendChild(buildTask(t, ti)); });
     app.appendChild(el('footer', {class: 'ge-footer'},
       [data.generated_by || 'gripper-eval', ' \u00b7 ', tasks.length + ' task' + (tasks.length === 1 ? '' : 's')]));
@@ -410,6 +413,9 @@
 
   // ---------------------------------------------------------------- viewer slots
   var slots = [];  // per task: {slot, select, placeholder, task}
+  // A view a URL hash names is shown here, under the header, so that it is in sight without
+  // scrolling (a headless --screenshot draws the page from its top, whatever the scroll).
+  var linked = {section: null, title: null};
 
   function buildSlot(task, ti) {
     var select = el('select', {class: 'ge-view-select', 'aria-label': 'view',
@@ -467,7 +473,7 @@
       showNotice('The link ' + location.hash + ' names nothing here: ' + bad + '.');
       return;
     }
-    openView(h.t, h.v, true);
+    openView(h.t, h.v, fromEvent, true);
     if (h.k !== null && viewer && viewer.ok) {
       viewer.loadReplay(h.k);
       var n = task.views[h.v].replays[h.k].frames.length;
@@ -505,14 +511,23 @@
 
   var viewer = null;
 
-  function openView(ti, vi, scroll) {
+  // Opens view vi of task ti in the viewer: in the task's slot, or at the top if linked.
+  function openView(ti, vi, scroll, isLinked) {
     var s = slots[ti];
     if (!s) return;
     if (!viewer) viewer = createViewer();
     s.select.value = String(vi);
-    viewer.attach(ti);
+    if (isLinked) {
+      clear(linked.title);
+      append(linked.title, [el('span', {class: 'ge-task-index'}, 'Task ' + (ti + 1)), ' ', data.tasks[ti].name || '',
+        el('span', {class: 'ge-linked-note'}, ' — the view the link names; its summary is below')]);
+      linked.section.hidden = false;
+    } else {
+      linked.section.hidden = true;
+    }
+    viewer.attach(ti, isLinked ? linked.section : s.slot);
     viewer.show(ti, vi);
-    if (scroll) s.slot.scrollIntoView({block: 'start'});
+    if (scroll) (isLinked ? linked.section : s.slot).scrollIntoView({block: 'start'});
   }
 
   // The one viewer of the page: its DOM moves into the slot of the task it shows.
@@ -521,11 +536,10 @@
     var current = {ti: -1};
     var v = {ok: false, root: root};
 
-    v.attach = function (ti) {
-      if (current.ti === ti && root.parentNode === slots[ti].slot) return;
+    v.attach = function (ti, container) {
       if (current.ti >= 0 && slots[current.ti]) slots[current.ti].placeholder.hidden = false;
-      slots[ti].placeholder.hidden = true;
-      slots[ti].slot.appendChild(root);
+      slots[ti].placeholder.hidden = container === slots[ti].slot;
+      if (root.parentNode !== container) container.appendChild(root);
       current.ti = ti;
     };
 
@@ -747,7 +761,7 @@
 
     v.resize = function () {
       var w = Math.max(320, wrap.clientWidth || 800);
-      var h = Math.max(320, Math.min(640, Math.round(w * 0.62)));
+      var h = Math.max(300, Math.min(560, Math.round(w * 0.56)));
       renderer.setSize(w, h, true);
       camera.aspect = w / h;
       camera.updateProjectionMatrix();
