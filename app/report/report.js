@@ -546,7 +546,7 @@
     probeWebGL();
     if (body.dataset.geWebgl !== '1' || !gl) {
       root.appendChild(el('div', {class: 'ge-nowebgl'}, [el('strong', null, 'The 3-D viewer needs WebGL, which this browser does not offer.'),
-        el('span', null, ' The summary above is complete without it; open the report in a browser with WebGL (or hardware acceleration) enabled to see the scenes, the grasps and the replays.')]));
+        el('span', null, ' The summaries and tables are complete without it; open the report in a browser with WebGL (or hardware acceleration) enabled to see the scenes, the grasps and the replays.')]));
       v.show = function (ti, vi) { body.dataset.geView = ti + '/' + vi; };
       v.resize = v.render = v.loadReplay = v.setFrame = function () {};
       return v;
@@ -617,7 +617,18 @@
     var group = new THREE.Group();
     var bodies = {}, rest = {};
     var box = new THREE.Box3();
-    function addMesh(m, colour, where, bodyName, opacity) {
+    // Adds one object; a malformed one is reported (and counted) and left out, not fatal.
+    function guarded(fn) {
+      return function () {
+        try {
+          return fn.apply(null, arguments);
+        } catch (e) {
+          reportError(e.message);
+          return null;
+        }
+      };
+    }
+    var addMesh = guarded(function (m, colour, where, bodyName, opacity) {
       checkPose(m.X_W, where + '.X_W');
       var mesh = new THREE.Mesh(meshGeometry(m, where), lambert(colour, opacity));
       setPose(mesh, m.X_W);
@@ -630,12 +641,12 @@
         rest[bodyName] = m.X_W.slice();
       }
       return mesh;
-    }
+    });
     var where = 'tasks[' + ti + '].scene';
     if (sc.part) addMesh(sc.part, COLOUR.part, where + '.part', 'part');
     (sc.neighbours || []).forEach(function (n, k) { addMesh(n, COLOUR.neighbour, where + '.neighbours[' + k + ']', 'neighbour:' + k); });
     (sc.meshes || []).forEach(function (m, k) { addMesh(m, COLOUR.fixed, where + '.meshes[' + k + ']', null, 0.85); });
-    (sc.boxes || []).forEach(function (b, k) {
+    (sc.boxes || []).forEach(guarded(function (b, k) {
       var w = where + '.boxes[' + k + ']';
       checkPose(b.X_W, w + '.X_W');
       if (!Array.isArray(b.size) || b.size.length !== 3) throw new Error(w + '.size must be 3 numbers');
@@ -646,7 +657,7 @@
       mesh.updateMatrixWorld(true);
       mesh.geometry.computeBoundingBox();
       box.union(new THREE.Box3().copy(mesh.geometry.boundingBox).applyMatrix4(mesh.matrixWorld));
-    });
+    }));
     var cells = sc.voxels && sc.voxels.cells;
     if (cells && cells.length) {
       if (cells.length % 4) throw new Error(where + '.voxels.cells must come in fours (x, y, z, size)');
@@ -667,7 +678,7 @@
     var size = box.getSize(new THREE.Vector3());
     var extent = Math.max(size.x, size.y, size.z, 0.05);
     var centre = box.getCenter(new THREE.Vector3());
-    (sc.planes || []).forEach(function (p, k) {
+    (sc.planes || []).forEach(guarded(function (p, k) {
       var w = where + '.planes[' + k + ']';
       if (!Array.isArray(p.point) || !Array.isArray(p.normal)) throw new Error(w + ': a plane needs point and normal');
       var nrm = new THREE.Vector3(p.normal[0], p.normal[1], p.normal[2]);
@@ -688,7 +699,7 @@
       sq.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1), nrm);
       sq.name = p.name || w;
       group.add(sq);
-    });
+    }));
     return {group: group, bodies: bodies, rest: rest, box: box, extent: extent};
   }
   // Grid lines 1, 2 or 5 times a power of ten apart, about 20 over the side.
