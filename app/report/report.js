@@ -570,10 +570,6 @@
     obj.position.set(p[0], p[1], p[2]);
     obj.quaternion.set(p[4], p[5], p[6], p[3]).normalize();
   }
-  function poseMatrix(p, off, m) {
-    var q = new THREE.Quaternion(p[off + 4], p[off + 5], p[off + 6], p[off + 3]).normalize();
-    return m.compose(new THREE.Vector3(p[off], p[off + 1], p[off + 2]), q, new THREE.Vector3(1, 1, 1));
-  }
   function checkPose(p, where) {
     if (!Array.isArray(p) || p.length !== 7 || !p.every(isNum)) throw new Error(where + ': a pose must be 7 numbers [tx,ty,tz,qw,qx,qy,qz]');
   }
@@ -746,7 +742,8 @@
     // DOM
     var hint = el('div', {class: 'ge-hint'}, 'drag: orbit \u00b7 right-drag: pan \u00b7 wheel: zoom \u00b7 click a grasp');
     var title = el('div', {class: 'ge-vtitle'});
-    var glyphScale = el('select', {'aria-label': 'grasp size', onchange: function () { rebuildGlyphs(); }},
+    var glyphScaleChosen = false;  // until the user picks a size, it follows the number of grasps
+    var glyphScale = el('select', {'aria-label': 'grasp size', onchange: function () { glyphScaleChosen = true; rebuildGlyphs(); }},
       [['0.5', 'small'], ['1', 'medium'], ['2', 'large']].map(function (o) {
         return el('option', {value: o[0], selected: o[0] === '1'}, o[1] + ' grasps');
       }));
@@ -765,8 +762,9 @@
     var gripperCache = {};   // ti/name -> {ghost, replay}
     var st = null;           // the view shown: {ti, vi, view, ts, glyphs, shown[], selected, replay}
 
+    var quiet = 0;  // > 0 while a view is being built: one render at the end
     function render() {
-      renderer.render(scene, camera);
+      if (quiet === 0) renderer.render(scene, camera);
     }
     v.render = render;
 
@@ -796,6 +794,16 @@
 
     v.show = function (ti, vi) {
       if (st && st.ti === ti && st.vi === vi) { v.resize(); return; }
+      quiet += 1;
+      try {
+        build(ti, vi);
+      } finally {
+        quiet -= 1;
+      }
+      render();
+    };
+
+    function build(ti, vi) {
       if (st) teardown();
       var task = data.tasks[ti];
       var view = task.views[vi];
@@ -809,6 +817,7 @@
       scene.add(gr.replay.group);
       st = {ti: ti, vi: vi, view: view, ts: ts, gr: gr, glyphs: null, hidden: {}, selected: -1, replay: null};
       checkGrasps(view, ti, vi);
+      if (!glyphScaleChosen) glyphScale.value = view.grasps.id.length > 1500 ? '0.5' : '1';
       title.textContent = (task.name || 'task ' + ti) + ' \u00b7 ' + view.gripper + ' \u00b7 seed ' + view.seed;
       rebuildGlyphs();
       buildLegend();
@@ -819,7 +828,7 @@
       delete body.dataset.geFrame;
       v.resize();
       fit(false);
-    };
+    }
 
     function teardown() {
       stopReplay();
@@ -850,7 +859,13 @@
     unitBox.computeBoundingSphere();
     var glyphMaterials = verdicts.map(function (vd) { return new THREE.MeshLambertMaterial({color: vd.colour}); });
     var highlight = new THREE.Group();
-    for (var hk = 0; hk < 3; hk++) highlight.add(new THREE.Mesh(unitBox, new THREE.MeshBasicMaterial({color: COLOUR.highlight})));
+    // The selected grasp's glyph, drawn over everything so the crowd does not hide it.
+    var highlightMaterial = new THREE.MeshBasicMaterial({color: COLOUR.highlight, depthTest: false, transparent: true, opacity: 0.95});
+    for (var hk = 0; hk < 3; hk++) {
+      var hm = new THREE.Mesh(unitBox, highlightMaterial);
+      hm.renderOrder = 10;
+      highlight.add(hm);
+    }
     highlight.visible = false;
     scene.add(highlight);
 
@@ -859,22 +874,32 @@
       var med = w.length ? w[Math.floor(w.length / 2)] : 0.04;
       med = Math.max(0.004, Math.min(med, 0.3));
       var L = 0.7 * med * Number(glyphScale.value);
-      return {L: L, t: Math.max(L * 0.09, 0.0004)};
+      return {L: L, t: Math.max(L * 0.12, 0.0004)};
     }
-    // The three boxes of grasp i (two jaws at y = +-w/2 along z, a bar behind them) as matrices.
-    var _mG = new THREE.Matrix4(), _mL = new THREE.Matrix4();
-    function glyphMatrices(i, size, grow, out) {
-      var g = st.view.grasps;
-      poseMatrix(g.X_WG, 7 * i, _mG);
+    // Writes the three boxes of grasp i (two jaws at y = +-w/2 along z, a bar behind them)
+    // as column-major 4x4 matrices X_WG * translate(c) * scale(s) into out[off..off+47].
+    function glyphMatrices(i, size, grow, out, off) {
+      var g = st.view.grasps, p = g.X_WG, o = 7 * i;
+      var qw = p[o + 3], qx = p[o + 4], qy = p[o + 5], qz = p[o + 6];
+      var qn = Math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz) || 1;
+      qw /= qn; qx /= qn; qy /= qn; qz /= qn;
+      var r00 = 1 - 2 * (qy * qy + qz * qz), r01 = 2 * (qx * qy - qw * qz), r02 = 2 * (qx * qz + qw * qy);
+      var r10 = 2 * (qx * qy + qw * qz), r11 = 1 - 2 * (qx * qx + qz * qz), r12 = 2 * (qy * qz - qw * qx);
+      var r20 = 2 * (qx * qz - qw * qy), r21 = 2 * (qy * qz + qw * qx), r22 = 1 - 2 * (qx * qx + qy * qy);
       var w = isNum(g.width[i]) ? g.width[i] : 0;
       var L = size.L * grow, t = size.t * grow;
-      var zc = -0.2 * L, zb = -0.7 * L;
-      _mL.makeScale(t, t, L).setPosition(0, w / 2 + t / 2, zc);
-      out[0].multiplyMatrices(_mG, _mL);
-      _mL.makeScale(t, t, L).setPosition(0, -w / 2 - t / 2, zc);
-      out[1].multiplyMatrices(_mG, _mL);
-      _mL.makeScale(t, w + 2 * t, t).setPosition(0, 0, zb);
-      out[2].multiplyMatrices(_mG, _mL);
+      var boxes = [[0, w / 2 + t / 2, -0.2 * L, t, t, L], [0, -w / 2 - t / 2, -0.2 * L, t, t, L],
+        [0, 0, -0.7 * L, t, w + 2 * t, t]];
+      for (var b = 0; b < 3; b++) {
+        var c = boxes[b], k = off + 16 * b;
+        out[k] = r00 * c[3]; out[k + 1] = r10 * c[3]; out[k + 2] = r20 * c[3]; out[k + 3] = 0;
+        out[k + 4] = r01 * c[4]; out[k + 5] = r11 * c[4]; out[k + 6] = r21 * c[4]; out[k + 7] = 0;
+        out[k + 8] = r02 * c[5]; out[k + 9] = r12 * c[5]; out[k + 10] = r22 * c[5]; out[k + 11] = 0;
+        out[k + 12] = p[o] + r00 * c[0] + r01 * c[1] + r02 * c[2];
+        out[k + 13] = p[o + 1] + r10 * c[0] + r11 * c[1] + r12 * c[2];
+        out[k + 14] = p[o + 2] + r20 * c[0] + r21 * c[1] + r22 * c[2];
+        out[k + 15] = 1;
+      }
     }
 
     function disposeGlyphs() {
@@ -891,16 +916,11 @@
       var byVerdict = verdicts.map(function () { return []; });
       for (var i = 0; i < n; i++) byVerdict[g.verdict[i]].push(i);
       var size = glyphSize();
-      var out = [new THREE.Matrix4(), new THREE.Matrix4(), new THREE.Matrix4()];
       var meshes = byVerdict.map(function (list, vd) {
         if (!list.length) return null;
         var inst = new THREE.InstancedMesh(unitBox, glyphMaterials[vd], 3 * list.length);
-        for (var j = 0; j < list.length; j++) {
-          glyphMatrices(list[j], size, 1, out);
-          inst.setMatrixAt(3 * j, out[0]);
-          inst.setMatrixAt(3 * j + 1, out[1]);
-          inst.setMatrixAt(3 * j + 2, out[2]);
-        }
+        var arr = inst.instanceMatrix.array;
+        for (var j = 0; j < list.length; j++) glyphMatrices(list[j], size, 1, arr, 48 * j);
         inst.instanceMatrix.needsUpdate = true;
         inst.frustumCulled = false;  // r111 culls by the unit box's sphere, not the instances'
         inst.userData.grasps = list;
@@ -919,12 +939,12 @@
       var i = st ? st.selected : -1;
       highlight.visible = i >= 0 && (!st.replay || st.replay.graspIndex === i);
       if (i < 0) return;
-      var out = [new THREE.Matrix4(), new THREE.Matrix4(), new THREE.Matrix4()];
-      glyphMatrices(i, st.glyphs.size, 1.25, out);
+      var out = new Float32Array(48);
+      glyphMatrices(i, st.glyphs.size, 1.25, out, 0);
       for (var k = 0; k < 3; k++) {
         var m = highlight.children[k];
         m.matrixAutoUpdate = false;
-        m.matrix.copy(out[k]);
+        m.matrix.fromArray(out, 16 * k);
       }
       highlight.updateMatrixWorld(true);
     }
@@ -1047,7 +1067,8 @@
       var box;
       if (partOnly && st.ts.bodies.part) {
         box = new THREE.Box3().setFromObject(st.ts.bodies.part);
-        box.expandByScalar(0.6 * box.getSize(new THREE.Vector3()).length());
+        var sz = box.getSize(new THREE.Vector3());
+        box.expandByScalar(0.15 * Math.max(sz.x, sz.y, sz.z));
       } else {
         box = st.ts.box.clone();
         var g = st.view.grasps, n = g.id.length, p = new THREE.Vector3();
