@@ -32,6 +32,7 @@ target_link_libraries(ge_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assi
 ge_add_test(ge_core_test
   test/error_test.cc
   test/geometry_test.cc
+  test/grasp_test.cc
   test/random_test.cc
   test/reference_test.cc
   test/parallel_test.cc

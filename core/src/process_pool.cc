@@ -59,18 +59,18 @@ bool WriteFrame(int fd, std::int64_t index, const void* data, std::size_t size) 
   return WriteAll(fd, frame.data(), frame.size());
 }
 
-[[noreturn]] void RunChild(SharedState* shared, std::int64_t end, std::size_t result_size, int fd,
-                           pid_t parent, const std::function<void(std::int64_t, void*)>& compute) {
+[[noreturn]] void RunChild(SharedState* shared, std::int64_t end, int fd, pid_t parent,
+                           const std::function<void(std::int64_t, std::string*)>& compute) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(1);  // the parent died before the line above
-  std::vector<char> result(result_size);
+  std::string result;
   std::int64_t error_kind = 0;
   std::string error;
   try {
     while (!shared->stop) {
       const std::int64_t i = shared->next.fetch_add(1);
       if (i >= end) break;
-      compute(i, result.data());
+      compute(i, &result);
       if (!WriteFrame(fd, i, result.data(), result.size())) _exit(1);
     }
   } catch (const InputError& e) {
@@ -101,8 +101,7 @@ struct Worker {
 
 // Consumes the whole frames at the front of w's bytes; the first error frame's kind and
 // message go to *error.
-void ConsumeFrames(Worker* w, std::size_t result_size,
-                   const std::function<void(std::int64_t, const void*)>& consume,
+void ConsumeFrames(Worker* w, const std::function<void(std::int64_t, std::string_view)>& consume,
                    std::optional<std::pair<std::int64_t, std::string>>* error) {
   std::size_t at = 0;
   for (;;) {
@@ -112,8 +111,7 @@ void ConsumeFrames(Worker* w, std::size_t result_size,
     if (w->pending.size() - at - sizeof header < header.size) break;
     const char* body = w->pending.data() + at + sizeof header;
     if (header.index >= 0) {
-      if (header.size != result_size) throw std::logic_error("a worker sent a malformed result");
-      consume(header.index, body);
+      consume(header.index, std::string_view(body, header.size));
     } else if (!*error) {
       *error = {header.index, std::string(body, header.size)};
     }
@@ -139,8 +137,8 @@ class Workers {
   }
 
   // Forks one more worker on the shared counter.
-  void Start(SharedState* shared, std::int64_t end, std::size_t result_size,
-             const std::function<void(std::int64_t, void*)>& compute) {
+  void Start(SharedState* shared, std::int64_t end,
+             const std::function<void(std::int64_t, std::string*)>& compute) {
     const pid_t parent = getpid();
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot open a worker's pipe");
@@ -156,7 +154,7 @@ class Workers {
     }
     if (pid == 0) {
       close(fds[0]);
-      RunChild(shared, end, result_size, fds[1], parent, compute);
+      RunChild(shared, end, fds[1], parent, compute);
     }
     close(fds[1]);  // so that the pipe ends when the child does
     list_.push_back({pid, fds[0], {}});
@@ -165,8 +163,7 @@ class Workers {
   // Consumes the workers' results until every pipe has ended, raising the shared stop flag
   // once `stop` says so; returns the first error a worker sent.
   std::optional<std::pair<std::int64_t, std::string>> Drain(
-      SharedState* shared, std::size_t result_size,
-      const std::function<void(std::int64_t, const void*)>& consume,
+      SharedState* shared, const std::function<void(std::int64_t, std::string_view)>& consume,
       const std::function<bool()>& stop) {
     std::optional<std::pair<std::int64_t, std::string>> error;
     std::vector<pollfd> polled;
@@ -193,7 +190,7 @@ class Workers {
           continue;
         }
         w.pending.append(buffer, static_cast<std::size_t>(got));
-        ConsumeFrames(&w, result_size, consume, &error);
+        ConsumeFrames(&w, consume, &error);
       }
     }
   }
@@ -238,18 +235,18 @@ class SharedMapping {
 
 }  // namespace
 
-void ForkedFor(std::int64_t begin, std::int64_t end, int workers, std::size_t result_size,
-               const std::function<void(std::int64_t, void*)>& compute,
-               const std::function<void(std::int64_t, const void*)>& consume,
+void ForkedFor(std::int64_t begin, std::int64_t end, int workers,
+               const std::function<void(std::int64_t, std::string*)>& compute,
+               const std::function<void(std::int64_t, std::string_view)>& consume,
                const std::function<bool()>& stop) {
   const std::int64_t n = end - begin;
   if (n <= 0) return;
   const int count = static_cast<int>(std::min<std::int64_t>(std::max(workers, 1), n));
   if (count == 1) {
-    std::vector<char> result(result_size);
+    std::string result;
     for (std::int64_t i = begin; i < end && !stop(); ++i) {
-      compute(i, result.data());
-      consume(i, result.data());
+      compute(i, &result);
+      consume(i, result);
     }
     return;
   }
@@ -259,9 +256,9 @@ void ForkedFor(std::int64_t begin, std::int64_t end, int workers, std::size_t re
   shared->next = begin;
   shared->stop = stop();
   Workers children;
-  for (int k = 0; k < count; ++k) children.Start(shared, end, result_size, compute);
+  for (int k = 0; k < count; ++k) children.Start(shared, end, compute);
   const std::optional<std::pair<std::int64_t, std::string>> error =
-      children.Drain(shared, result_size, consume, stop);
+      children.Drain(shared, consume, stop);
   const std::string died = children.Reap();
   if (error && error->first == kInputErrorFrame) throw InputError(error->second);
   if (error) throw std::runtime_error(error->second);

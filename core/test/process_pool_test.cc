@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <chrono>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -45,6 +47,29 @@ TEST(ForkedForTest, ConsumesEveryItemOnceWithItsResult) {
     for (int c : consumed) ASSERT_EQ(c, 1) << workers;
     // One worker runs inline; more run in children, never here.
     for (pid_t pid : pid_of) ASSERT_EQ(pid == getpid(), workers == 1) << workers;
+    ExpectNoChildLeft();
+  }
+}
+
+// A result of any length, which crosses the pipe by its own encoding.
+struct Words {
+  std::string text;
+  std::string Encode() const { return text; }
+  static Words Decode(std::string_view bytes) { return {std::string(bytes)}; }
+};
+
+TEST(ForkedForTest, AResultOfAnyLengthCrossesByItsEncoding) {
+  for (int workers : {1, 2}) {
+    std::vector<std::string> got(200);
+    ForkedFor<Words>(
+        0, 200, workers,
+        [](std::int64_t i) {
+          return Words{std::string(static_cast<std::size_t>(i * 97), 'a' + i % 26)};
+        },
+        [&](std::int64_t i, const Words& r) { got[i] = r.text; }, [] { return false; });
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(got[i], std::string(i * 97, static_cast<char>('a' + i % 26))) << workers;
+    }
     ExpectNoChildLeft();
   }
 }

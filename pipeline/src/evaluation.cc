@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
 #include <unordered_map>
 
 #include "episode_writer.h"
@@ -68,11 +73,34 @@ struct TargetCost {
   std::int64_t steps{0};
 };
 
+// A worker's result as bytes: its fixed-size `head`, then its episode's.
+template <typename Head>
+std::string EncodeResult(const Head& head, const EpisodeRecord& episode) {
+  static_assert(std::is_trivially_copyable_v<Head>);
+  return std::string(reinterpret_cast<const char*>(&head), sizeof head) + EncodeEpisode(episode);
+}
+template <typename Head>
+Head DecodeHead(std::string_view bytes, EpisodeRecord* episode) {
+  Head head;
+  std::memcpy(&head, bytes.data(), sizeof head);
+  *episode = DecodeEpisode(bytes.substr(sizeof head));
+  return head;
+}
+
 // What a worker sends back for one target: its cost, and its episode unless resumed.
 struct TargetResult {
-  TargetCost cost;
-  bool simulated{false};
+  struct Head {
+    TargetCost cost;
+    bool simulated{false};
+  } head;
   EpisodeRecord episode;
+
+  std::string Encode() const { return EncodeResult(head, episode); }
+  static TargetResult Decode(std::string_view bytes) {
+    TargetResult r;
+    r.head = DecodeHead<Head>(bytes, &r.episode);
+    return r;
+  }
 };
 
 // The constant part of simulating the targets of one evaluation.
@@ -100,14 +128,20 @@ struct EpisodeRunner {
   }
 
   // The episode of a reachable target, its verdict completed with epsilon.
+  // With `trajectory`, the bodies' poses go there too.
   EpisodeRecord Simulate(const GraspRecord& target, const planning::PlanResult& plan,
-                         std::unique_ptr<sim::SimWorkspace>* workspace, TargetCost* cost) const {
+                         std::unique_ptr<sim::SimWorkspace>* workspace, TargetCost* cost,
+                         EpisodeTrajectory* trajectory = nullptr) const {
     if (!*workspace) *workspace = std::make_unique<sim::SimWorkspace>(model);
     const internal::Stopwatch clock;
-    sim::EpisodeOutcome out = (*workspace)->Run(target, plan.path);
+    sim::EpisodeOutcome out = (*workspace)->Run(target, plan.path, trajectory);
     cost->sim_seconds = clock.Seconds();
     cost->steps = out.steps;
     EpisodeRecord& rec = out.record;
+    rec.note = std::move(out.note);
+    if (plan.status == planning::PlanStatus::kPlanned) {
+      for (const Eigen::Isometry3d& X_WG : plan.path) rec.approach.push_back(PoseRecord::Of(X_WG));
+    }
     if (rec.outcome == Outcome::kSuccess || rec.outcome == Outcome::kInterference) {
       rec.epsilon = metrics::FerrariCannyEpsilon(out.contacts, task.object.mass_properties.com,
                                                  task.object.torque_radius, options.wrench);
@@ -138,18 +172,18 @@ std::vector<TargetCost> RunTargets(const EpisodeRunner& runner,
   const std::function<TargetResult(std::int64_t)> compute = [&](std::int64_t i) {
     TargetResult r;
     const planning::PlanResult plan = runner.Plan(targets[i]);
-    r.cost.plan = plan.status;
-    r.cost.plan_seconds = plan.seconds;
+    r.head.cost.plan = plan.status;
+    r.head.cost.plan_seconds = plan.seconds;
     if ((*episodes)[i]) return r;
-    r.simulated = true;
-    r.episode = Reachable(plan.status) ? runner.Simulate(targets[i], plan, &workspace, &r.cost)
+    r.head.simulated = true;
+    r.episode = Reachable(plan.status) ? runner.Simulate(targets[i], plan, &workspace, &r.head.cost)
                                        : runner.Unreachable(targets[i]);
     return r;
   };
   const std::function<void(std::int64_t, const TargetResult&)> consume =
       [&](std::int64_t i, const TargetResult& r) {
-        costs[i] = r.cost;
-        if (!r.simulated) return;
+        costs[i] = r.head.cost;
+        if (!r.head.simulated) return;
         (*episodes)[i] = r.episode;
         writer.Add(r.episode);
         if (options.progress) ++options.progress->episodes_done;
@@ -178,6 +212,13 @@ Eigen::Isometry3d Perturbation(std::uint64_t seed, std::int64_t copy, const Robu
 struct CopyResult {
   std::int64_t steps{0};
   EpisodeRecord episode;
+
+  std::string Encode() const { return EncodeResult(steps, episode); }
+  static CopyResult Decode(std::string_view bytes) {
+    CopyResult r;
+    r.steps = DecodeHead<std::int64_t>(bytes, &r.episode);
+    return r;
+  }
 };
 
 // Simulates the perturbed copies of the successes (`bases`, in target order) that `copies`
@@ -319,6 +360,52 @@ std::int64_t PerturbSuccesses(const EpisodeRunner& runner, const std::vector<Gra
 }
 
 }  // namespace
+
+std::vector<Replay> ReplayEpisodes(const TaskSpec& task, const GripperDesign& gripper,
+                                   const EvaluationOptions& options, const store::Store& store,
+                                   std::int64_t run, const std::vector<std::int64_t>& grasp_ids) {
+  // The targets as the run made them: the stored ones are rounded (a quaternion for the
+  // rotation), and an episode near a verdict's threshold tells the difference.
+  std::map<std::int64_t, GraspRecord> targets;
+  for (GraspRecord& g :
+       BuildGraspDatabases(task, gripper, options.seed, options.threads, nullptr, 0)
+           .filtered_targets) {
+    targets[g.id] = std::move(g);
+  }
+  if (targets.size() != store.ReadGrasps(run, "filtered_targets").size()) {
+    ThrowInputError({store.path()}, "run " + std::to_string(run) +
+                                        " has other targets than its task and gripper make now: "
+                                        "it was written with other settings or files");
+  }
+  std::map<std::int64_t, EpisodeRecord> stored;
+  for (const EpisodeRecord& e : store.ReadEpisodes(run)) stored[e.grasp_id] = e;
+  const sim::SimModel model(task, gripper, options.cache_dir);
+  const std::optional<planning::ApproachPlanner> planner =
+      task.planning.enabled
+          ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, task.planning)
+          : std::nullopt;
+  const EpisodeRunner runner{task, options, model, planner ? &*planner : nullptr};
+  std::unique_ptr<sim::SimWorkspace> workspace;
+  std::vector<Replay> replays;
+  for (const std::int64_t id : grasp_ids) {
+    const auto target = targets.find(id);
+    const auto episode = stored.find(id);
+    if (target == targets.end() || episode == stored.end()) {
+      ThrowInputError({store.path()}, "run " + std::to_string(run) + " holds no episode of grasp " +
+                                          std::to_string(id));
+    }
+    Replay r;
+    r.stored = episode->second;
+    const planning::PlanResult plan = runner.Plan(target->second);
+    TargetCost cost;
+    r.replayed = Reachable(plan.status)
+                     ? runner.Simulate(target->second, plan, &workspace, &cost, &r.trajectory)
+                     : runner.Unreachable(target->second);
+    r.matches = r.replayed.outcome == r.stored.outcome && r.replayed.reason == r.stored.reason;
+    replays.push_back(std::move(r));
+  }
+  return replays;
+}
 
 Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run) {

@@ -12,14 +12,6 @@
 namespace ge::pipeline {
 namespace {
 
-std::uint64_t FileDigest(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
-  Fnv1a h;
-  h.Add(bytes.data(), bytes.size());
-  return h.value();
-}
-
 // The shard's share of the study's evaluations, in the study's order.
 std::vector<StudyItem> ShardItems(const StudySpec& study, const Shard& shard) {
   std::vector<StudyItem> mine;
@@ -46,11 +38,19 @@ std::vector<StudyItem> StudyItems(const StudySpec& study) {
   return items;
 }
 
+std::string FileDigest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  Fnv1a h;
+  h.Add(bytes.data(), bytes.size());
+  return Hex64(h.value());
+}
+
 nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
   auto entries = [](const auto& items, const std::vector<std::string>& files) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < items.size(); ++i) {
-      list.push_back({{"name", items[i].name}, {"file_digest", Hex64(FileDigest(files[i]))}});
+      list.push_back({{"name", items[i].name}, {"file_digest", FileDigest(files[i])}});
     }
     return list;
   };
@@ -61,7 +61,7 @@ nlohmann::ordered_json StudyIdentity(const StudySpec& study) {
     if (!task.recording.empty()) {
       tasks[i]["template"] = task.template_name;
       tasks[i]["recording"] = task.recording;
-      tasks[i]["recording_digest"] = Hex64(FileDigest(task.recording));
+      tasks[i]["recording_digest"] = FileDigest(task.recording);
     }
     if (!task.locate_failure.empty()) tasks[i]["locate_failure"] = task.locate_failure;
     // A scanned map is more input than the task file: the scan may change under it.

@@ -125,7 +125,32 @@ bool Episode::Step(const Eigen::Isometry3d& X_WG_cmd, double jaw_speed) {
   X_WGt = X_WG_cmd;
   world.Step(X_WG_cmd, jaw_speed, p.time_step);
   ++steps;
+  if (trajectory && steps % p.Steps(kTrajectoryInterval) == 0) Record();
   return monitor.Check(world, steps);
+}
+
+void Episode::Record() {
+  const double t = steps * p.time_step;
+  if (!trajectory->times.empty() && trajectory->times.back() == t) return;
+  if (trajectory->bodies.empty()) {
+    trajectory->bodies = {"part", "gripper", "jaw 1", "jaw 2"};
+    for (std::size_t i = 0; i < world.neighbours.size(); ++i) {
+      trajectory->bodies.push_back("neighbour " + std::to_string(i + 1));
+    }
+  }
+  // The bodies sit at their principal frames (the jaws' at their com): back to the frames
+  // the viewer's meshes are in.
+  std::vector<Eigen::Isometry3d> poses = {
+      FromBt(world.object->getWorldTransform()) * m.object.X_OP.inverse(),
+      FromBt(world.base->getWorldTransform()),
+      FromBt(world.jaws[0]->getWorldTransform()) * m.X_JC.inverse(),
+      FromBt(world.jaws[1]->getWorldTransform()) * m.X_JC.inverse()};
+  for (std::size_t i = 0; i < world.neighbours.size(); ++i) {
+    poses.push_back(FromBt(world.neighbours[i]->getWorldTransform()) *
+                    m.neighbours[i].X_OP.inverse());
+  }
+  trajectory->times.push_back(t);
+  trajectory->frames.push_back(std::move(poses));
 }
 
 bool Episode::StepInTime(const Eigen::Isometry3d& X_WG_cmd, double jaw_speed) {
@@ -257,6 +282,7 @@ EpisodeOutcome Finish(Episode* e) {
   out.X_WO_end = e->world.X_WP() * e->m.object.X_OP.inverse();
   rec.X_GO_end = PoseRecord::Of(e->X_WGt.inverse() * out.X_WO_end);
   out.note = e->monitor.note();
+  if (e->trajectory) e->Record();
   out.simulated_time = e->steps * e->p.time_step;
   out.steps = e->steps;
   return out;

@@ -37,9 +37,12 @@ struct Episode {
   int steps{0};
   Eigen::Isometry3d X_WGt{Eigen::Isometry3d::Identity()};      // the base's last commanded pose
   Eigen::Isometry3d X_GP_lift{Eigen::Isometry3d::Identity()};  // part in the jaws at lift
-  std::vector<Contact> patches[2];  // each jaw's contacts over the hold's last patch_time
-  std::vector<Contact> contacts;    // the patches spread, <= 4 per jaw
-  EpisodeFigures figures;           // the monitor's flags join them in Finish
+  std::vector<Contact> patches[2];         // each jaw's contacts over the hold's last patch_time
+  std::vector<Contact> contacts;           // the patches spread, <= 4 per jaw
+  EpisodeFigures figures;                  // the monitor's flags join them in Finish
+  EpisodeTrajectory* trajectory{nullptr};  // recorded into when not null
+  // Adds the bodies' poses now to `trajectory`; at most one frame per step.
+  void Record();
 };
 
 // The phases, in order. Each returns false when the episode has to stop there.

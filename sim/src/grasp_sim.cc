@@ -187,8 +187,11 @@ class SimWorkspace::Impl {
  public:
   explicit Impl(const SimModel& model) : m_(model.data()), shapes_(m_) {}
 
-  EpisodeOutcome Run(const GraspRecord& grasp, const std::vector<Eigen::Isometry3d>& approach) {
+  EpisodeOutcome Run(const GraspRecord& grasp, const std::vector<Eigen::Isometry3d>& approach,
+                     EpisodeTrajectory* trajectory) {
     internal::Episode e(m_, shapes_, grasp, approach);
+    e.trajectory = trajectory;
+    if (trajectory) e.Record();
     // Each phase runs only if the one before let the episode go on.
     if (Approach(&e) && Close(&e) && Squeeze(&e) && Lift(&e) && Hold(&e)) Measure(&e);
     return Finish(&e);
@@ -202,8 +205,9 @@ class SimWorkspace::Impl {
 SimWorkspace::SimWorkspace(const SimModel& model) : impl_(std::make_unique<Impl>(model)) {}
 SimWorkspace::~SimWorkspace() = default;
 EpisodeOutcome SimWorkspace::Run(const GraspRecord& grasp,
-                                 const std::vector<Eigen::Isometry3d>& approach) {
-  return impl_->Run(grasp, approach);
+                                 const std::vector<Eigen::Isometry3d>& approach,
+                                 EpisodeTrajectory* trajectory) {
+  return impl_->Run(grasp, approach, trajectory);
 }
 
 }  // namespace ge::sim

@@ -68,6 +68,41 @@ TEST(GraspSimTest, FlatJawsLiftABoxFromTheTable) {
   }
 }
 
+TEST(GraspSimTest, ARecordedEpisodeEndsAsTheUnrecordedOneAndItsFramesFollowTheBodies) {
+  const TaskSpec task = TableTask(0.5);
+  const SimModel model(task, Flat(0.5, 50), "");
+  SimWorkspace ws(model);
+  const EpisodeOutcome plain = ws.Run(TopGrasp());
+  EpisodeTrajectory trajectory;
+  const EpisodeOutcome recorded = ws.Run(TopGrasp(), {}, &trajectory);
+  // Recording only reads the bodies: the same steps and the same end, bit for bit.
+  EXPECT_EQ(recorded.steps, plain.steps);
+  EXPECT_TRUE(recorded.X_WO_end.isApprox(plain.X_WO_end, 0));
+  ASSERT_EQ(trajectory.bodies.size(), 4u);  // part, gripper, two jaws; no neighbours
+  EXPECT_EQ(trajectory.bodies[1], "gripper");
+  ASSERT_EQ(trajectory.frames.size(), trajectory.times.size());
+  // A frame every kTrajectoryInterval, the first at the start and the last at the end.
+  EXPECT_EQ(trajectory.times.front(), 0);
+  EXPECT_NEAR(trajectory.times.back(), recorded.simulated_time, 1e-9);
+  EXPECT_NEAR(static_cast<double>(trajectory.frames.size()),
+              recorded.simulated_time / kTrajectoryInterval, 2);
+  for (const std::vector<Eigen::Isometry3d>& frame : trajectory.frames) ASSERT_EQ(frame.size(), 4u);
+  // The part starts on the table where the task puts it and ends where the episode says.
+  EXPECT_LT((trajectory.frames.front()[0].translation() - task.X_WO.translation()).norm(), 1e-3);
+  EXPECT_TRUE(trajectory.frames.back()[0].isApprox(recorded.X_WO_end, 1e-9));
+  // The jaws stay on the gripper's closing axis (their sliders give by a tenth of a mm under
+  // the squeeze), one on each side of the TCP.
+  const Eigen::Isometry3d& X_WG = trajectory.frames.back()[1];
+  const Eigen::Vector3d jaw1 = X_WG.inverse() * trajectory.frames.back()[2].translation();
+  const Eigen::Vector3d jaw2 = X_WG.inverse() * trajectory.frames.back()[3].translation();
+  EXPECT_NEAR(jaw1.x(), 0, 1e-3);
+  EXPECT_GT(jaw1.y(), 0);
+  EXPECT_LT(jaw2.y(), 0);
+  // It was lifted: the gripper ends lift_height above where it closed.
+  EXPECT_NEAR(X_WG.translation().z() - (model.data().X_WO * TopGrasp().X_OG).translation().z(),
+              SimParams{}.lift_height, 1e-3);
+}
+
 // A planned approach: from 0.3 m up and 0.2 m aside, turned 30 degrees about the world
 // x axis, through a waypoint above the box, down onto the grasp.
 std::vector<Eigen::Isometry3d> TurningApproach(const Eigen::Isometry3d& X_WG) {

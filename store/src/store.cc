@@ -22,9 +22,10 @@ namespace {
 // of its tables.
 constexpr int kApplicationId = 0x47457661;
 // Bump on any schema change: files of another version are rejected, not misread.
-constexpr int kSchemaVersion = 4;
-// Version 3 lacks the episodes' end poses and the perturbed copies: a writer adds them.
-constexpr int kUpgradableVersion = 3;
+constexpr int kSchemaVersion = 5;
+// Version 3 lacks the episodes' end poses and the perturbed copies, version 4 the episodes'
+// notes and approaches: a writer adds them.
+constexpr int kOldestUpgradable = 3;
 // A writer holds the lock for one stage (tens of ms). Dozens of parallel evaluations on one
 // file can queue for seconds, and failing a study over contention is worse than waiting.
 constexpr int kBusyTimeoutMs = 60'000;
@@ -38,11 +39,12 @@ constexpr char kGraspValueColumns[] =
 constexpr int kNumGraspValues = 20;
 
 // An episode's columns after its key, in the order BindEpisode() binds them. The end pose
-// is NULL for a target that was never simulated.
+// is NULL for a target that was never simulated, the note when nothing ended it early, the
+// approach (7 doubles a pose: t, then q) when it came straight.
 constexpr char kEpisodeColumns[] =
     "outcome, reason, epsilon, interference, slip, end_t_x, end_t_y, end_t_z, end_q_w, "
-    "end_q_x, end_q_y, end_q_z";
-constexpr int kNumEpisodeColumns = 12;
+    "end_q_x, end_q_y, end_q_z, note, approach";
+constexpr int kNumEpisodeColumns = 14;
 using GraspValues = std::array<double, kNumGraspValues>;
 
 GraspValues ToValues(const GraspRecord& g) {
@@ -104,6 +106,8 @@ std::string Placeholders(int n) {
 constexpr char kEndPoseColumns[] =
     "end_t_x REAL, end_t_y REAL, end_t_z REAL, end_q_w REAL, end_q_x REAL, end_q_y REAL, "
     "end_q_z REAL";
+// What ended an episode early and the path it came in along, added by version 4's upgrade.
+constexpr const char* kDetailColumns[] = {"note TEXT", "approach BLOB"};
 
 // The perturbed copies of a run's successes (the robustness and alignment indices): copy k
 // re-simulates success grasp_id with its pose moved. Written after the run's episodes.
@@ -117,6 +121,7 @@ constexpr char kPerturbedTable[] = R"(CREATE TABLE perturbed (
   interference REAL,
   slip REAL,
   $END_POSE_COLUMNS,
+  $DETAIL_COLUMNS,
   PRIMARY KEY (run_id, copy)
 ) WITHOUT ROWID;
 CREATE TRIGGER perturbed_need_running_run BEFORE INSERT ON perturbed
@@ -178,6 +183,7 @@ CREATE TABLE episodes (
   interference REAL,
   slip REAL,
   $END_POSE_COLUMNS,
+  $DETAIL_COLUMNS,
   PRIMARY KEY (run_id, grasp_id)
 ) WITHOUT ROWID;
 CREATE TRIGGER episodes_need_open_episodes BEFORE INSERT ON episodes
@@ -202,6 +208,7 @@ std::string Substituted(std::string sql) {
   const std::pair<std::string_view, std::string> substitutions[] = {
       {"$PERTURBED_TABLE", kPerturbedTable},
       {"$END_POSE_COLUMNS", kEndPoseColumns},
+      {"$DETAIL_COLUMNS", std::string(kDetailColumns[0]) + ", " + kDetailColumns[1]},
       {"$RUN_KINDS", SqlList(kRunKinds)},
       {"$STAGES", SqlList(stages)},
       {"$EPISODES_STAGE", std::string(kEpisodesStage)},
@@ -222,15 +229,24 @@ std::string Substituted(std::string sql) {
 
 std::string SchemaSql() { return Substituted(kSchemaTemplate); }
 
-// Version 3 to 4: the end pose columns and the perturbed table, nothing else moves.
-std::string UpgradeSql() {
+// From version 3: the end pose columns and the perturbed table (with the details); from 4,
+// the details of both tables. Nothing else moves.
+std::string UpgradeSql(int version) {
   std::string sql;
-  for (const char* column :
-       {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y", "end_q_z"}) {
-    sql += std::string("ALTER TABLE episodes ADD COLUMN ") + column + " REAL;\n";
+  if (version == 3) {
+    for (const char* column :
+         {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y", "end_q_z"}) {
+      sql += std::string("ALTER TABLE episodes ADD COLUMN ") + column + " REAL;\n";
+    }
+    sql += Substituted(kPerturbedTable) + "\n";
   }
-  return sql + Substituted(kPerturbedTable) +
-         "\nPRAGMA user_version = " + std::to_string(kSchemaVersion) + ";";
+  for (const char* table : {"episodes", "perturbed"}) {
+    if (version == 3 && std::string_view(table) == "perturbed") continue;  // made whole above
+    for (const char* column : kDetailColumns) {
+      sql += std::string("ALTER TABLE ") + table + " ADD COLUMN " + column + ";\n";
+    }
+  }
+  return sql + "PRAGMA user_version = " + std::to_string(kSchemaVersion) + ";";
 }
 
 std::string Hex(int value) {
@@ -360,11 +376,13 @@ class Store::Impl {
 
  private:
   enum class Layout { kEmpty, kUpgradable, kStore };
-  Layout Inspect() const;
+  // The file's layout; for an upgradable one, its version goes to version_.
+  Layout Inspect();
+  int version_{kSchemaVersion};
   StatementPtr Prepare(const std::string& sql) const;
 };
 
-Store::Impl::Layout Store::Impl::Inspect() const {
+Store::Impl::Layout Store::Impl::Inspect() {
   // Read-only, so a foreign file is left exactly as it was.
   sqlite3_stmt* raw = nullptr;
   int rc = sqlite3_prepare_v2(db_.get(),
@@ -390,7 +408,10 @@ Store::Impl::Layout Store::Impl::Inspect() const {
     ThrowInputError({path_}, "not a gripper-eval store: application_id " + Hex(application_id) +
                                  ", expected " + Hex(kApplicationId));
   }
-  if (version == kUpgradableVersion) return Layout::kUpgradable;
+  if (version >= kOldestUpgradable && version < kSchemaVersion) {
+    version_ = version;
+    return Layout::kUpgradable;
+  }
   if (version != kSchemaVersion) {
     ThrowInputError({path_}, "store schema version " + std::to_string(version) +
                                  ", but this build reads version " +
@@ -416,7 +437,7 @@ void Store::Impl::Initialize(bool read_only) {
   if (read_only) {
     if (layout == Layout::kEmpty) ThrowInputError({path_}, "empty file: not a gripper-eval store");
     if (layout == Layout::kUpgradable) {
-      ThrowInputError({path_}, "store schema version " + std::to_string(kUpgradableVersion) +
+      ThrowInputError({path_}, "store schema version " + std::to_string(version_) +
                                    ": a command that writes to it (resuming its study) upgrades "
                                    "it to version " +
                                    std::to_string(kSchemaVersion) + " first");
@@ -456,7 +477,7 @@ void Store::Impl::Initialize(bool read_only) {
     const char* doing = "upgrading the schema";
     Exec("BEGIN IMMEDIATE", doing);
     const RollbackGuard guard(db_.get());
-    if (Inspect() == Layout::kUpgradable) Exec(UpgradeSql(), doing);
+    if (Inspect() == Layout::kUpgradable) Exec(UpgradeSql(version_), doing);
     Exec("COMMIT", doing);
   }
   PrepareStatements();
@@ -756,6 +777,25 @@ EpisodeRecord ReadEpisode(sqlite3_stmt* s, int first, const std::string& where) 
     for (int i = 0; i < 4; ++i) pose.q[i] = sqlite3_column_double(s, first + 9 + i);
     e.X_GO_end = pose;
   }
+  if (sqlite3_column_type(s, first + 13) != SQLITE_NULL) e.note = ColumnText(s, first + 13);
+  // A blob need not be aligned for doubles: copied out, not cast.
+  const void* blob = sqlite3_column_blob(s, first + 14);
+  const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s, first + 14));
+  constexpr std::size_t kPoseBytes = 7 * sizeof(double);
+  if (bytes % kPoseBytes != 0) {
+    throw InputError(where + ": an approach of " + std::to_string(bytes) +
+                     " bytes, not 7 doubles a pose");
+  }
+  std::vector<double> path(bytes / sizeof(double));
+  if (bytes > 0) std::memcpy(path.data(), blob, bytes);
+  for (std::size_t k = 0; k < path.size(); k += 7) {
+    PoseRecord X;
+    std::copy(path.begin() + static_cast<std::ptrdiff_t>(k),
+              path.begin() + static_cast<std::ptrdiff_t>(k + 3), X.t.begin());
+    std::copy(path.begin() + static_cast<std::ptrdiff_t>(k + 3),
+              path.begin() + static_cast<std::ptrdiff_t>(k + 7), X.q.begin());
+    e.approach.push_back(X);
+  }
   return e;
 }
 
@@ -775,6 +815,23 @@ void Store::Impl::BindEpisode(sqlite3_stmt* s, int first, const EpisodeRecord& e
     } else {
       Bind(s, at, i < 3 ? e.X_GO_end->t[i] : e.X_GO_end->q[i - 3], doing);
     }
+  }
+  if (e.note.empty()) {
+    Check(sqlite3_bind_null(s, first + 12), doing);
+  } else {
+    Bind(s, first + 12, std::string_view(e.note), doing);
+  }
+  std::vector<double> path;
+  for (const PoseRecord& X : e.approach) {
+    path.insert(path.end(), X.t.begin(), X.t.end());
+    path.insert(path.end(), X.q.begin(), X.q.end());
+  }
+  if (path.empty()) {
+    Check(sqlite3_bind_null(s, first + 13), doing);
+  } else {
+    Check(sqlite3_bind_blob64(s, first + 13, path.data(), path.size() * sizeof(double),
+                              SQLITE_TRANSIENT),
+          doing);
   }
 }
 

@@ -354,8 +354,8 @@ TEST_F(StoreTest, AVersionThreeStoreIsUpgradedByItsFirstWriter) {
     ASSERT_EQ(sqlite3_open(path_.c_str(), &raw), SQLITE_OK);
     db.reset(raw);
     std::string sql = "DROP TABLE perturbed;";
-    for (const char* c :
-         {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y", "end_q_z"}) {
+    for (const char* c : {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y",
+                          "end_q_z", "note", "approach"}) {
       sql += std::string("ALTER TABLE episodes DROP COLUMN ") + c + ";";
     }
     sql += "PRAGMA user_version = 3;";
@@ -374,6 +374,50 @@ TEST_F(StoreTest, AVersionThreeStoreIsUpgradedByItsFirstWriter) {
   EXPECT_EQ(store->ReadPerturbed(1).size(), 1u);
   store.reset();
   EXPECT_NO_THROW(Store::Open(path_, Store::Access::kReadOnly));
+}
+
+TEST_F(StoreTest, AVersionFourStoreGainsNotesAndApproachesFromItsFirstWriter) {
+  {
+    auto store = Store::Open(path_);
+    const std::int64_t run = store->BeginRun(kRun);
+    store->AppendEpisodes(run, {{4, Outcome::kSuccess, FailureReason::kNone, 0.1, 0, 0, {}}});
+  }
+  {
+    std::unique_ptr<sqlite3, decltype(&sqlite3_close)> db(nullptr, sqlite3_close);
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path_.c_str(), &raw), SQLITE_OK);
+    db.reset(raw);
+    std::string sql;
+    for (const char* table : {"episodes", "perturbed"}) {
+      for (const char* c : {"note", "approach"}) {
+        sql += std::string("ALTER TABLE ") + table + " DROP COLUMN " + c + ";";
+      }
+    }
+    sql += "PRAGMA user_version = 4;";
+    ASSERT_EQ(sqlite3_exec(db.get(), sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db.get());
+  }
+  EXPECT_THAT(
+      [&] { Store::Open(path_, Store::Access::kReadOnly); },
+      ThrowsMessage<InputError>(HasSubstr("store schema version 4: a command that writes")));
+  auto store = Store::Open(path_);
+  const std::vector<EpisodeRecord> kept = store->ReadEpisodes(1);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_TRUE(kept[0].note.empty());
+  EXPECT_TRUE(kept[0].approach.empty());
+  EpisodeRecord blocked{5, Outcome::kFailure, FailureReason::kBlocked, 0, 0, 0, {}};
+  blocked.note = "penetration of 4 mm between jaw 1 and a fixed obstacle during the approach";
+  blocked.approach = {PoseRecord{{0, 0, 0.3}, {1, 0, 0, 0}},
+                      PoseRecord{{0.1, 0, 0.2}, {0, 0, 1, 0}}};
+  store->AppendEpisodes(1, {blocked});
+  store->AppendPerturbed(1, {{0, blocked}});
+  for (const EpisodeRecord& back :
+       {store->ReadEpisodes(1)[1], store->ReadPerturbed(1)[0].episode}) {
+    EXPECT_EQ(back.note, blocked.note);
+    ASSERT_EQ(back.approach.size(), 2u);
+    EXPECT_EQ(back.approach[1].t, blocked.approach[1].t);
+    EXPECT_EQ(back.approach[1].q, blocked.approach[1].q);
+  }
 }
 
 TEST_F(StoreTest, ListsRunsWithTheirSummaries) {
@@ -574,7 +618,7 @@ TEST_F(StoreTest, RejectsOtherSchemaVersion) {
   PatchHeader(path_, 60, 1);
   EXPECT_THAT([&] { Store::Open(path_); },
               ThrowsMessage<InputError>(
-                  HasSubstr(path_ + ": store schema version 1, but this build reads version 4")));
+                  HasSubstr(path_ + ": store schema version 1, but this build reads version 5")));
 }
 
 TEST_F(StoreTest, RejectsMissingDirectory) {

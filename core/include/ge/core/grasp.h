@@ -5,7 +5,9 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace ge {
 
@@ -57,14 +59,26 @@ inline constexpr std::array<FailureReason, 9> kAllFailureReasons{
 std::string_view ToString(Outcome outcome);
 std::string_view ToString(FailureReason reason);
 
-/// A rigid pose as plain numbers, so that the records holding one stay trivially copyable
-/// (worker processes send them as their bytes).
+/// A rigid pose as plain numbers (worker processes send them as their bytes).
 struct PoseRecord {
   std::array<double, 3> t{0, 0, 0};     // translation (m)
   std::array<double, 4> q{1, 0, 0, 0};  // unit quaternion w, x, y, z
 
   static PoseRecord Of(const Eigen::Isometry3d& X);
   Eigen::Isometry3d Isometry() const;
+};
+
+/// Simulated time between two frames of a recorded episode: 30 frames a second.
+inline constexpr double kTrajectoryInterval = 1.0 / 30;
+
+/// The bodies of one episode along its course, for a replay: a frame every
+/// kTrajectoryInterval, and one at the end.
+struct EpisodeTrajectory {
+  /// The bodies of each frame, in order: "part" (frame O), "gripper" (G), "jaw 1", "jaw 2"
+  /// (J), then "neighbour 1", ... (their object frames).
+  std::vector<std::string> bodies;
+  std::vector<double> times;                           // s from the episode's start
+  std::vector<std::vector<Eigen::Isometry3d>> frames;  // per time, a world pose per body
 };
 
 /// The verdict on one filtered target and the figures behind it.
@@ -78,6 +92,14 @@ struct EpisodeRecord {
   /// The part in the gripper frame (origin at the TCP) at the episode's end (after the
   /// lift, when it got that far); none for a target that was never simulated.
   std::optional<PoseRecord> X_GO_end{};
+  std::string note{};  // what ended the episode early, with its figures ("" if nothing did)
+  /// The planned approach it came in along (X_WG, the last pose the grasp's); empty when it
+  /// came straight along its approach axis.
+  std::vector<PoseRecord> approach{};
 };
+
+/// An episode as bytes, for a worker process's pipe; DecodeEpisode reads them back whole.
+std::string EncodeEpisode(const EpisodeRecord& e);
+EpisodeRecord DecodeEpisode(std::string_view bytes);
 
 }  // namespace ge

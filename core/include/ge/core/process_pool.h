@@ -10,6 +10,9 @@
 #include <cstring>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 #include <type_traits>
 
 namespace ge {
@@ -21,15 +24,19 @@ namespace ge {
 std::mutex& ForkLock();
 
 namespace internal {
-void ForkedFor(std::int64_t begin, std::int64_t end, int workers, std::size_t result_size,
-               const std::function<void(std::int64_t, void* result)>& compute,
-               const std::function<void(std::int64_t, const void* result)>& consume,
+void ForkedFor(std::int64_t begin, std::int64_t end, int workers,
+               const std::function<void(std::int64_t, std::string* result)>& compute,
+               const std::function<void(std::int64_t, std::string_view result)>& consume,
                const std::function<bool()>& stop);
 }  // namespace internal
 
 /// Computes compute(i) for every i in [begin, end) in `workers` child processes forked from
 /// this one, and hands each result to consume(i, result) here, in the order they finish.
 /// With one worker or one item, everything runs inline in this process.
+///
+/// A result crosses the pipe between two copies of the same program as bytes: a trivially
+/// copyable one as its own, any other through its `std::string Encode() const` and
+/// `static Result Decode(std::string_view)`.
 ///
 /// The children start from this process's memory as it is at the call (copy on write), so
 /// whatever compute reads must be built before. They must not touch what another thread of
@@ -48,18 +55,27 @@ void ForkedFor(std::int64_t begin, std::int64_t end, int workers,
                const std::function<Result(std::int64_t)>& compute,
                const std::function<void(std::int64_t, const Result&)>& consume,
                const std::function<bool()>& stop) {
-  // The bytes cross a pipe between two copies of the same program.
-  static_assert(std::is_trivially_copyable_v<Result>, "a result is sent as its bytes");
+  constexpr bool kAsBytes = std::is_trivially_copyable_v<Result>;
   internal::ForkedFor(
-      begin, end, workers, sizeof(Result),
-      [&compute](std::int64_t i, void* out) {
+      begin, end, workers,
+      [&compute](std::int64_t i, std::string* out) {
         const Result r = compute(i);
-        std::memcpy(out, &r, sizeof(Result));
+        if constexpr (kAsBytes) {
+          out->assign(reinterpret_cast<const char*>(&r), sizeof(Result));
+        } else {
+          *out = r.Encode();
+        }
       },
-      [&consume](std::int64_t i, const void* in) {
-        Result r;
-        std::memcpy(&r, in, sizeof(Result));
-        consume(i, r);
+      [&consume](std::int64_t i, std::string_view in) {
+        if constexpr (kAsBytes) {
+          if (in.size() != sizeof(Result))
+            throw std::logic_error("a worker sent a malformed result");
+          Result r;
+          std::memcpy(&r, in.data(), sizeof(Result));
+          consume(i, r);
+        } else {
+          consume(i, Result::Decode(in));
+        }
       },
       stop);
 }

@@ -84,4 +84,21 @@ struct Evaluation {
 Evaluation Evaluate(const TaskSpec& task, const GripperDesign& gripper,
                     const EvaluationOptions& options, store::Store* store, std::int64_t run);
 
+/// One stored episode simulated again, with the bodies' poses along it.
+struct Replay {
+  EpisodeRecord stored;
+  EpisodeRecord replayed;        // epsilon, note and approach included, as Evaluate records it
+  bool matches{false};           // the same outcome and failure reason
+  EpisodeTrajectory trajectory;  // empty for a target without an approach
+};
+
+/// Simulates again the episodes of `grasp_ids` in `run` of `store`, its targets sampled again
+/// (options.threads threads). `task` is the task as the run simulated it (its sampling.n; for
+/// a bin, PickFromBin's of the run's fill and part) and options.seed the run's. An episode depends
+/// only on its grasp and the scene, so each should reproduce the stored verdict; `matches` says
+/// whether it did. Throws InputError naming the store when the run holds no episode of one of them.
+std::vector<Replay> ReplayEpisodes(const TaskSpec& task, const GripperDesign& gripper,
+                                   const EvaluationOptions& options, const store::Store& store,
+                                   std::int64_t run, const std::vector<std::int64_t>& grasp_ids);
+
 }  // namespace ge::pipeline

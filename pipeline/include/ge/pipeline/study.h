@@ -33,6 +33,9 @@ struct StudyItem {
 /// shards, reports and the progress display use.
 std::vector<StudyItem> StudyItems(const StudySpec& study);
 
+/// The digest of a file's bytes as a study's identity holds it (16 hex digits).
+std::string FileDigest(const std::string& path);
+
 /// What makes two stores hold the same study: the names and file contents (digests) of its
 /// grippers and tasks, its seeds and overrides. Paths are left out, so shards run from
 /// other folders still merge.

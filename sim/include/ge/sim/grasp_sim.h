@@ -56,8 +56,10 @@ class SimWorkspace {
 
   /// One episode of `grasp`. The open gripper comes in along `approach` (poses X_WG of the
   /// gripper frame, the last one the grasp's) at the approach speed, or, when it is empty,
-  /// straight along its approach axis from the pre-approach distance.
-  EpisodeOutcome Run(const GraspRecord& grasp, const std::vector<Eigen::Isometry3d>& approach = {});
+  /// straight along its approach axis from the pre-approach distance. With `trajectory`,
+  /// the bodies' poses are recorded into it every kTrajectoryInterval and at the end.
+  EpisodeOutcome Run(const GraspRecord& grasp, const std::vector<Eigen::Isometry3d>& approach = {},
+                     EpisodeTrajectory* trajectory = nullptr);
 
  private:
   class Impl;
