@@ -11,6 +11,10 @@ add_library(ge_app STATIC
   src/optimize_report.cc
   src/stop_signal.cc
   src/study_report.cc
+  src/html_report.cc
+  src/stored_run.cc
+  src/replay_command.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc
   src/run_report.cc
   src/progress.cc
   src/chart.cc
@@ -20,6 +24,23 @@ add_library(ge_app STATIC
 target_include_directories(ge_app PUBLIC src)
 target_link_libraries(ge_app PUBLIC ge::pipeline ge::store CLI11::CLI11 nlohmann_json::nlohmann_json
                              PRIVATE ge::scene_capture ge::collision opencv_core opencv_imgproc opencv_imgcodecs)
+
+target_compile_definitions(ge_app PRIVATE GE_VERSION="${PROJECT_VERSION}")
+
+# The report page's scripts and styles, carried in the tool so that each page is one file.
+set(GE_EMBEDDED_FILES
+  report.css=${CMAKE_CURRENT_SOURCE_DIR}/report/report.css
+  report.js=${CMAKE_CURRENT_SOURCE_DIR}/report/report.js
+  three.min.js=${GE_THREE_JS_DIR}/three.min.js
+  OrbitControls.js=${GE_THREE_JS_DIR}/examples/js/controls/OrbitControls.js)
+set(embedded_sources ${GE_EMBEDDED_FILES})
+list(TRANSFORM embedded_sources REPLACE "^[^=]*=" "")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc
+          "-DFILES=${GE_EMBEDDED_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${embedded_sources} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding the report's scripts and styles" VERBATIM)
 
 add_executable(gripper-eval src/main.cc)
 target_link_libraries(gripper-eval PRIVATE ge_app)

@@ -42,3 +42,6 @@ target_link_libraries(ge_ompl INTERFACE ${OMPL_LIBRARIES})
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation
              kdtree search features registration)
+
+# The HTML report's 3-D viewer (app embeds them in every report.html): Debian's three.js.
+find_path(GE_THREE_JS_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH REQUIRED)

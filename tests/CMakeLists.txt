@@ -1,6 +1,6 @@
 ge_add_test(ge_e2e_test sample_e2e_test.cc evaluate_e2e_test.cc study_e2e_test.cc
   capture_e2e_test.cc scan_task_test.cc fault_e2e_test.cc jaw_e2e_test.cc optimize_e2e_test.cc
-  recorded_task_test.cc)
+  recorded_task_test.cc report_e2e_test.cc)
 target_link_libraries(ge_e2e_test PRIVATE ge::pipeline ge::store ge::collision ge::planning
   ge::scene_capture nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
 target_include_directories(ge_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)

@@ -16,8 +16,9 @@ struct RunResult {
   std::string output;  // stdout and stderr
 };
 
-inline RunResult RunTool(const std::string& args) {
-  const std::string command = std::string(GE_BINARY) + " " + args + " 2>&1";
+// Runs `command` in a shell, its stderr with its stdout.
+inline RunResult RunCommand(const std::string& shell_command) {
+  const std::string command = shell_command + " 2>&1";
   RunResult result;
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096];
@@ -25,6 +26,10 @@ inline RunResult RunTool(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+inline RunResult RunTool(const std::string& args) {
+  return RunCommand(std::string(GE_BINARY) + " " + args);
 }
 
 inline std::string ReadFile(const std::string& path) {

@@ -17,6 +17,8 @@ void AddSceneCommand(CLI::App* app);
 void AddJawCommand(CLI::App* app);
 /// Adds `gripper-eval optimize`.
 void AddOptimizeCommand(CLI::App* app);
+/// Adds `gripper-eval replay`.
+void AddReplayCommand(CLI::App* app);
 /// Adds `gripper-eval study`, `merge` and `report`.
 void AddStudyCommands(CLI::App* app);
 

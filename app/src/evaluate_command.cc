@@ -8,9 +8,11 @@
 #include "ge/core/content_cache.h"
 #include "ge/core/gripper_file.h"
 #include "ge/core/reference.h"
+#include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/evaluation.h"
 #include "ge/pipeline/run_json.h"
 #include "ge/store/store.h"
+#include "html_report.h"
 #include "output.h"
 #include "run_options.h"
 #include "run_report.h"
@@ -35,6 +37,8 @@ struct EvaluateOptions : RunOptions {
 struct Scored {
   pipeline::Evaluation evaluation;
   RunRow row;  // names the gripper
+  GripperDesign gripper;
+  std::int64_t run{0};  // in the store
 };
 
 // The per-run object of every report, with what only evaluate knows: the part, the
@@ -162,8 +166,26 @@ constexpr const char* kMetricsCsvCounts[] = {"filtered_samples", "filtered_targe
                                              "interference",     "covered",          "failure",
                                              "unstable"};
 
+// report.html: the summary, and each gripper's grasps in the scene it was evaluated in.
+void WriteHtml(const std::filesystem::path& dir, const TaskSpec& task,
+               const std::vector<Scored>& scored, const pipeline::EvaluationOptions& options,
+               const store::Store& db) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  std::vector<ViewedRun> viewed;
+  const TaskSpec simulated =
+      task.bin ? pipeline::PickFromBin(task, options.seed, 0, options.cache_dir, nullptr) : task;
+  for (const Scored& s : scored) {
+    rows.push_back(RunJson(s.row));
+    viewed.push_back({simulated, s.gripper, options, s.run});
+  }
+  const nlohmann::ordered_json page = PageTask(SingleRunTaskSummary(task.name, rows), viewed, db);
+  WriteHtmlReport(dir, "gripper-eval evaluate " + task.name, "evaluate",
+                  nlohmann::ordered_json::array({page}), nlohmann::ordered_json::array());
+}
+
 void WriteReports(const std::filesystem::path& dir, const TaskSpec& task,
-                  const std::vector<Scored>& scored, const nlohmann::ordered_json& settings) {
+                  const std::vector<Scored>& scored, const nlohmann::ordered_json& settings,
+                  const pipeline::EvaluationOptions& options, const store::Store& db) {
   nlohmann::ordered_json reports = nlohmann::ordered_json::array();
   std::vector<RunRow> rows;
   for (const Scored& s : scored) {
@@ -173,6 +195,8 @@ void WriteReports(const std::filesystem::path& dir, const TaskSpec& task,
   WriteFileAtomically(dir / "metrics.csv",
                       RunsCsv(rows, {std::begin(kMetricsCsvCounts), std::end(kMetricsCsvCounts)}));
   WriteFileAtomically(dir / "runs.csv", RunsCsv(rows));
+  WriteHtml(dir, task, scored, options, db);
+  std::printf("-> %s\n", (dir / "report.html").c_str());
   // The report goes last: its presence says the run is complete.
   WriteFileAtomically(dir / "report.json",
                       (scored.size() == 1 ? reports[0] : reports).dump(2) + "\n");
@@ -233,10 +257,10 @@ void RunEvaluate(const EvaluateOptions& options) {
     if (db) db->FinishRun(run, summary.dump());
     RunRow row = MakeRunRow(task.name, gripper.name, seed, e.metrics,
                             static_cast<std::int64_t>(e.episodes.size()), summary);
-    scored.push_back({std::move(e), std::move(row)});
+    scored.push_back({std::move(e), std::move(row), gripper, run});
   }
   PrintTable(task, scored, seed);
-  if (db) WriteReports(dir, task, scored, settings);
+  if (db) WriteReports(dir, task, scored, settings, eval, *db);
 }
 
 }  // namespace

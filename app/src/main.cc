@@ -23,6 +23,7 @@ int Run(int argc, char** argv) {
   ge::app::AddSceneCommand(&app);
   ge::app::AddJawCommand(&app);
   ge::app::AddOptimizeCommand(&app);
+  ge::app::AddReplayCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -7,6 +7,7 @@
 #include "ge/core/content_cache.h"
 #include "ge/core/error.h"
 #include "ge/core/parallel.h"
+#include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/study.h"
 #include "ge/scene_capture/scene_capture.h"
 #include "optimize_report.h"
@@ -14,6 +15,7 @@
 #include "progress.h"
 #include "run_options.h"
 #include "stop_signal.h"
+#include "stored_run.h"
 #include "study_report.h"
 
 namespace ge::app {
@@ -31,12 +33,73 @@ struct StudyOptions {
   bool quiet{false};
 };
 
-void Report(const store::Store& db, const fs::path& dir) {
+using Json = nlohmann::ordered_json;
+
+// The runs of the study's first seed that the viewer shows, by task name: from `study` when
+// it is at hand, else loaded again from the files their settings name (those that cannot be
+// are left out, with the reason printed).
+std::map<std::string, std::vector<ViewedRun>> ViewedRuns(const store::Store& db,
+                                                         const StudySpec* study) {
+  std::map<std::string, std::vector<ViewedRun>> viewed;
+  const std::vector<store::RunRecord> records = db.Runs();
+  auto complete = [&](const store::RunInfo& info) -> const store::RunRecord* {
+    for (const store::RunRecord& r : records) {
+      if (r.status == store::RunStatus::kComplete && pipeline::SameEvaluation(r.info, info)) {
+        return &r;
+      }
+    }
+    return nullptr;
+  };
+  if (study) {
+    for (const pipeline::StudyItem& item : pipeline::StudyItems(*study)) {
+      if (item.seed != study->seeds.front()) continue;
+      const store::RunInfo info = pipeline::StudyRunInfo(*study, item, 1);
+      const store::RunRecord* record = complete(info);
+      if (!record) continue;
+      ViewedRun v;
+      v.options.seed = item.seed;
+      v.options.bin_part = item.bin_part;
+      v.options.cache_dir = DefaultCacheDir();
+      v.options.threads = HardwareThreads();
+      const TaskSpec& task = study->tasks[item.task];
+      v.task = task.bin ? pipeline::PickFromBin(task, item.seed, item.bin_part, v.options.cache_dir,
+                                                nullptr)
+                        : task;
+      v.gripper = study->grippers[item.gripper];
+      v.run = record->id;
+      viewed[info.task_file].push_back(std::move(v));
+    }
+    return viewed;
+  }
+  const std::vector<std::uint64_t> seeds =
+      Json::parse(db.Meta("study").value_or("{}")).value("seeds", std::vector<std::uint64_t>{});
+  for (const store::RunRecord& r : records) {
+    if (r.info.kind != "study" || r.status != store::RunStatus::kComplete) continue;
+    if (seeds.empty() || r.info.seed != seeds.front()) continue;
+    try {
+      viewed[r.info.task_file].push_back(LoadStoredRun(db, r));
+    } catch (const InputError& e) {
+      std::printf("no 3-D view of %s x %s: %s\n", r.info.task_file.c_str(),
+                  r.info.gripper_file.c_str(), e.what());
+    }
+  }
+  return viewed;
+}
+
+// Writes the study's reports; `study`, when at hand, gives report.html's scenes.
+void Report(const store::Store& db, const fs::path& dir, const StudySpec* study = nullptr) {
   const StudyReport report = WriteStudyReports(db, StorePath(dir), dir);
   PrintStudyTable(report);
-  std::printf("%lld of %lld evaluations in the store -> %s\n",
+  std::map<std::string, std::vector<ViewedRun>> viewed = ViewedRuns(db, study);
+  Json tasks = Json::array();
+  for (const Json& summary : report.json.at("tasks")) {
+    tasks.push_back(PageTask(summary, viewed[summary.at("task")], db));
+  }
+  WriteHtmlReport(dir, "gripper-eval study " + report.json.at("study").get<std::string>(), "study",
+                  tasks, report.json.at("failed_tasks"));
+  std::printf("%lld of %lld evaluations in the store -> %s\n-> %s\n",
               static_cast<long long>(report.present), static_cast<long long>(report.expected),
-              (dir / "report.json").c_str());
+              (dir / "report.json").c_str(), (dir / "report.html").c_str());
 }
 
 void RunStudyCommand(const StudyOptions& options) {
@@ -84,7 +147,7 @@ void RunStudyCommand(const StudyOptions& options) {
               study.name.c_str(), shard.index, shard.count,
               static_cast<long long>(outcome.evaluations),
               static_cast<long long>(outcome.already_complete), run.threads);
-  Report(*db, dir);
+  Report(*db, dir, &study);
 }
 
 struct MergeOptions {
@@ -164,7 +227,10 @@ void AddStudyCommands(CLI::App* app) {
 
   auto report_dir = std::make_shared<std::string>();
   CLI::App* report_cmd = app->add_subcommand(
-      "report", "Regenerate a study's or a design search's reports and plots from its store alone");
+      "report",
+      "Regenerate a study's or a design search's reports and plots from its store, and a "
+      "study's report.html (its 3-D views load the runs' task and gripper files again: run it "
+      "from the folder the study ran in)");
   report_cmd->add_option("dir", *report_dir, "study output folder")->required();
   report_cmd->callback([report_dir] {
     const std::unique_ptr<store::Store> db =

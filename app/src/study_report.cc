@@ -352,19 +352,19 @@ StudyReport WriteStudyReports(const store::Store& db, const std::string& store_p
   WriteFileAtomically(dir / "runs.csv", RunsCsv(rows));
   report.bins = SummarizeBins(layout, runs);
   if (!report.bins.empty()) WriteFileAtomically(dir / "bins.csv", BinsCsv(report.bins));
-  const Json out = {{"study", layout.identity.at("name")},
-                    {"evaluations",
-                     {{"expected", report.expected},
-                      {"present", report.present},
-                      {"complete", report.present == report.expected}}},
-                    {"identity", layout.identity},
-                    {"tasks", task_reports},
-                    {"failed_tasks", layout.failed},
-                    {"bins", BinsJson(report.bins)},
-                    {"runs", run_reports},
-                    {"plots", plots}};
+  report.json = {{"study", layout.identity.at("name")},
+                 {"evaluations",
+                  {{"expected", report.expected},
+                   {"present", report.present},
+                   {"complete", report.present == report.expected}}},
+                 {"identity", layout.identity},
+                 {"tasks", task_reports},
+                 {"failed_tasks", layout.failed},
+                 {"bins", BinsJson(report.bins)},
+                 {"runs", run_reports},
+                 {"plots", plots}};
   // Last: its presence says the other files are written.
-  WriteFileAtomically(dir / "report.json", out.dump(2) + "\n");
+  WriteFileAtomically(dir / "report.json", report.json.dump(2) + "\n");
   return report;
 }
 

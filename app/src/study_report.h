@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,7 @@ struct StudyReport {
   std::vector<TaskSummary> tasks;
   std::vector<BinPicks> bins;  // per bin task and gripper; none without bins
   std::vector<std::pair<std::string, std::string>> failed;  // (task, why it was not evaluated)
+  nlohmann::ordered_json json;                              // report.json's content
 };
 
 /// Writes `dir`/report.json, metrics.csv (per task and gripper: mean and standard deviation
