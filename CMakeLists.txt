@@ -32,7 +32,9 @@ include(cmake/Dependencies.cmake)
 # or thread. A report stops the program (no recovery), so a test that trips one fails.
 set(GE_SANITIZE "" CACHE STRING "Sanitizers: address,undefined or thread (empty: none)")
 if(GE_SANITIZE)
-  add_compile_options(-fsanitize=${GE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  set(GE_SANITIZE_OPTIONS -fsanitize=${GE_SANITIZE} -fno-omit-frame-pointer
+                          -fno-sanitize-recover=all)
+  add_compile_options(${GE_SANITIZE_OPTIONS})
   # Under ASan, Eigen stops trusting malloc's 16-byte alignment and frees with its own
   # scheme; the system's PCL was built trusting it. Keep one scheme, or a cloud that PCL
   # allocated is freed by our code at the wrong address.
@@ -84,7 +86,8 @@ if(GE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Every target of ours gets its warnings here, in one place.
+# Every target of ours gets its warnings here, in one place (in the build only: the
+# installed libraries' users choose their own).
 get_property(ge_dirs DIRECTORY PROPERTY SUBDIRECTORIES)
 foreach(dir ${ge_dirs})
   get_filename_component(name ${dir} NAME)
@@ -98,7 +101,9 @@ foreach(dir ${ge_dirs})
     if(target MATCHES "_test$")
       target_link_libraries(${target} PRIVATE ge_warnings)
     elseif(NOT type STREQUAL "INTERFACE_LIBRARY")
-      target_link_libraries(${target} PRIVATE ${warnings})
+      target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:${warnings}>)
     endif()
   endforeach()
 endforeach()
+
+include(cmake/Install.cmake)

@@ -13,3 +13,16 @@ add_test(NAME header_dependencies COMMAND ${PROJECT_SOURCE_DIR}/tests/check_head
 add_test(NAME slurm_study COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/study_slurm_test.sh
                                   $<TARGET_FILE:gripper-eval>)
 set_tests_properties(slurm_study PROPERTIES TIMEOUT 300)
+# The installed libraries in a project of their own: install, find_package, build, run. Its
+# code compiles as ours does (the sanitizers too; the config adds their runtime).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" config)
+list(JOIN GE_SANITIZE_OPTIONS " " sanitize)
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+                 -DGENERATOR=${CMAKE_GENERATOR} -DC_COMPILER=${CMAKE_C_COMPILER}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS} ${sanitize}"
+                 "-DCXX_FLAGS_CONFIG=${CMAKE_CXX_FLAGS_${config}}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
