@@ -36,19 +36,27 @@ std::uint64_t RunOptions::Seed(const TaskSpec& t) const {
 
 int RunOptions::Threads() const { return threads > 0 ? threads : HardwareThreads(); }
 
+namespace {
+
+void PrintTaskLocated(const TaskSpec& task) {
+  if (task.located.empty()) return;
+  std::printf("%s:\n", task.name.c_str());
+  PrintLocated(task.located);
+  std::fflush(stdout);  // before the progress lines on stderr
+}
+
+}  // namespace
+
 TaskSpec RunOptions::LoadTask() const {
-  TaskSpec t = SingleRecording(LoadTaskFile(task));
+  TaskSpec t = scene::LoadSingleTask(task, DefaultCacheDir());
   if (samples > 0) t.sampling.n = samples;
-  ResolveTaskMap(&t);
+  PrintTaskLocated(t);
   return t;
 }
 
 void ResolveTaskMap(TaskSpec* task) {
   scene::ResolveMap(task, DefaultCacheDir());
-  if (task->located.empty()) return;
-  std::printf("%s:\n", task->name.c_str());
-  PrintLocated(task->located);
-  std::fflush(stdout);  // before the progress lines on stderr
+  PrintTaskLocated(*task);
 }
 
 void PrintLocated(const std::vector<LocatedPart>& located) {

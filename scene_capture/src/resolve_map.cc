@@ -139,4 +139,10 @@ void ResolveMap(TaskSpec* task, const std::string& cache_dir) {
   env.map = map->Occupied(source);
 }
 
+TaskSpec LoadSingleTask(const std::string& path, const std::string& cache_dir) {
+  TaskSpec task = SingleRecording(LoadTaskFile(path));
+  ResolveMap(&task, cache_dir);
+  return task;
+}
+
 }  // namespace ge::scene

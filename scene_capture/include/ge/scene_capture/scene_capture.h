@@ -133,4 +133,9 @@ std::vector<PlacedMesh> TaskParts(const TaskSpec& task);
 /// or written throws InputError naming it.
 void ResolveMap(TaskSpec* task, const std::string& cache_dir);
 
+/// The task of a command that runs one: the file's (LoadTaskFile), of its only recording
+/// (SingleRecording), with its map resolved (ResolveMap). `gripper-eval evaluate` and the
+/// Python module load a task file through it. Throws InputError as those do.
+TaskSpec LoadSingleTask(const std::string& path, const std::string& cache_dir);
+
 }  // namespace ge::scene
