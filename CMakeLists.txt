@@ -12,6 +12,11 @@ endif()
 option(GE_WERROR "Treat compiler warnings as errors" OFF)
 option(GE_BUILD_TESTS "Build the tests" ON)
 option(GE_BUILD_BENCH "Build the benchmarks" ON)
+option(GE_BUILD_PYTHON "Build the Python module (python/, needs pybind11-dev)" ON)
+# The module is a shared object that takes in the static libraries whole.
+if(GE_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # The warnings our own targets compile with (the packages' headers are system headers).
 # -Wconversion in the libraries and the tool, but not where doubles become Bullet's
@@ -76,6 +81,9 @@ add_subdirectory(planning)
 add_subdirectory(scene_capture)
 add_subdirectory(pipeline)
 add_subdirectory(app)
+if(GE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(GE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -12,3 +12,13 @@ if(GE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+# The Python module (python/): Debian's interpreter, which python3-dev and python3-numpy
+# serve, rather than whichever python3 comes first on PATH (pyenv's, say), unless
+# -DPython3_EXECUTABLE names one. Its tests run with the same interpreter.
+if(GE_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+endif()
