@@ -4,8 +4,10 @@
 #include <pybind11/stl.h>
 
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ge/core/content_cache.h"
 #include "ge/core/error.h"
