@@ -16,7 +16,8 @@ struct SourceLocation {
 };
 
 /// Bad user input: a file, a YAML value, a mesh or a command-line argument. Only the app
-/// catches it; it prints what() and exits with code 2.
+/// catches it, printing what() and exiting with code 2, and the Python module, raising
+/// ValueError(what()).
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
