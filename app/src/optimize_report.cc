@@ -9,6 +9,7 @@
 #include "ge/core/error.h"
 #include "ge/metrics/combined_quality.h"
 #include "ge/pipeline/optimize.h"
+#include "html_report.h"
 #include "output.h"
 #include "run_report.h"
 
@@ -170,6 +171,24 @@ void DrawConvergence(const Json& identity, const std::vector<Json>& candidates,
   chart::SavePng(img, png);
 }
 
+// The page's summary of a search: the best design and the compared grippers as one task's
+// rows, their indices the means over the search's seeds.
+Json SearchPageTask(const Json& identity, const std::vector<std::pair<std::string, Json>>& rows) {
+  constexpr std::pair<const char*, const char*> kColumns[] = {
+      {"S", "success"},        {"C", "coverage"},       {"W", "wrench"},
+      {"W20", "wrench_top20"}, {"robustness", "robustness"}, {"alignment", "alignment"},
+      {"stress_index", "stress"}, {"volume_index", "volume"}, {"Q", "Q"}};
+  Json grippers = Json::array();
+  for (const auto& [name, indices] : rows) {
+    Json g = {{"gripper", name}, {"seeds", identity.at("seeds").size()}, {"counts", Json::object()}};
+    for (const auto& [column, index] : kColumns) g[column] = indices.value(index, Json());
+    grippers.push_back(g);
+  }
+  return {{"task", identity.at("task")},
+          {"grippers", grippers},
+          {"separability", {{"pairs", Json::array()}}}};
+}
+
 }  // namespace
 
 bool HoldsSearch(const store::Store& db) { return db.Meta(pipeline::kSearchKey).has_value(); }
@@ -190,13 +209,16 @@ void WriteSearchReports(const store::Store& db, const std::filesystem::path& dir
                  {"candidates", candidates}};
   std::filesystem::create_directories(dir / "plots");
   DrawConvergence(identity, candidates, dir / "plots" / "convergence.png");
+  std::vector<std::pair<std::string, Json>> rows;
+  if (!best.is_null()) rows.emplace_back(report["best"].at("name"), report["best"].at("indices"));
+  for (const Json& c : compared) rows.emplace_back(c.at("name"), c.at("indices"));
   if (!best.is_null() && !compared.empty()) {
-    std::vector<std::pair<std::string, Json>> rows = {
-        {report["best"].at("name"), report["best"].at("indices")}};
-    for (const Json& c : compared) rows.emplace_back(c.at("name"), c.at("indices"));
     WriteFileAtomically(dir / "compare.csv", CompareCsv(rows));
     DrawComparison(identity, rows, dir / "plots" / "compare.png");
   }
+  WriteHtmlReport(dir, "gripper-eval optimize " + identity.at("task").get<std::string>(),
+                  "optimize", Json::array({PageTask(SearchPageTask(identity, rows), {}, db)}),
+                  Json::array());
   WriteFileAtomically(dir / "report.json", report.dump(2) + "\n");
 }
 

@@ -16,7 +16,8 @@ bool HoldsSearch(const store::Store& db);
 /// the best so far), DIR/report.json (the search, how it ended, the best candidate and every
 /// candidate, and the compared grippers) and DIR/plots/convergence.png (Q per evaluation
 /// and the best so far); with compared grippers, DIR/compare.csv and DIR/plots/compare.png
-/// (their indices and Q beside the best design's).
+/// (their indices and Q beside the best design's); and DIR/report.html, the summary of the
+/// best design and the compared grippers.
 void WriteSearchReports(const store::Store& db, const std::filesystem::path& dir);
 
 }  // namespace ge::app

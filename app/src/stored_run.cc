@@ -8,7 +8,7 @@
 #include "ge/core/parallel.h"
 #include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/study.h"
-#include "run_options.h"
+#include "ge/scene_capture/scene_capture.h"
 
 namespace ge::app {
 namespace {
@@ -42,7 +42,7 @@ ViewedRun LoadStoredRun(const store::Store& db, const store::RunRecord& record) 
   ViewedRun v;
   const int bin_part = settings.value("bin_part", 0);
   // A bin's place is named "<task> part <k>"; a recording's task "<file's task>@<stem>".
-  const std::string name = bin_part > 0 || settings.contains("bin_part")
+  const std::string name = settings.contains("bin_part")
                                ? info.task_file.substr(0, info.task_file.rfind(" part "))
                                : info.task_file;
   for (const auto& [file, list, given] :
@@ -53,21 +53,21 @@ ViewedRun LoadStoredRun(const store::Store& db, const store::RunRecord& record) 
       throw InputError(where + ": " + file + " has changed since the run (its digest differs)");
     }
   }
-  TaskSpec task = LoadTaskFile(task_file);
+  TaskSpec task;
   if (study) {
     bool found = false;
-    for (TaskSpec& t : ExpandRecordings(task)) {
+    for (TaskSpec& t : ExpandRecordings(LoadTaskFile(task_file))) {
       if (t.name != name) continue;
       task = std::move(t);
       found = true;
     }
     if (!found) throw InputError(where + ": " + task_file + " holds no task " + name);
+    scene::ResolveMap(&task, DefaultCacheDir());
   } else {
-    task = SingleRecording(task);
+    task = scene::LoadSingleTask(task_file, DefaultCacheDir());
     task.planning.enabled = settings.value("approach", "planned") == "planned";
   }
   task.sampling.n = settings.at("sampling").at("n");  // a study's or a command line's override
-  ResolveTaskMap(&task);
   v.options.seed = info.seed;
   v.options.bin_part = bin_part;
   v.options.cache_dir = DefaultCacheDir();
