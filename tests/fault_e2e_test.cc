@@ -26,7 +26,8 @@ using testing::RunTool;
 namespace fs = std::filesystem;
 
 // 2 grippers x 1 task x 2 seeds: four evaluations, each finished (or not) on its own; 5
-// perturbed copies a run, since the store and the runs are what is checked here.
+// perturbed copies a run, and the commands make no replays for report.html, since the store
+// and the runs are what is checked here.
 std::string SmallStudy(const testing::TempDir& dir) {
   const std::string data = std::string(GE_SOURCE_DIR) + "/data";
   return dir.Write("small.yaml", "name: small\ngrippers: [" + data + "/grippers/a_standard.yaml, " +
@@ -47,7 +48,7 @@ int CompleteRuns(const std::string& store) {
 // Runs the study whole into dir/whole: its metrics.csv, or "" if it failed.
 std::string RunWhole(const testing::TempDir& dir, const std::string& study) {
   const testing::RunResult whole =
-      RunTool("study " + study + " --quiet --out " + dir.Path("whole"));
+      RunTool("study " + study + " --replays 0 --quiet --out " + dir.Path("whole"));
   EXPECT_EQ(whole.exit_code, 0) << whole.output;
   return whole.exit_code == 0 ? ReadFile(dir.Path("whole/metrics.csv")) : "";
 }
@@ -77,7 +78,8 @@ TEST(FaultE2E, KilledAtTwelveRandomPointsNothingFinishedIsLost) {
   std::string out = dir.Path("out1"), counts;
   for (int i = 0; i < kKills; ++i) {
     const std::string log = dir.Path("log" + std::to_string(i));
-    const pid_t pid = testing::StartTool("study " + study + " --quiet --out " + out, log);
+    const pid_t pid =
+        testing::StartTool("study " + study + " --replays 0 --quiet --out " + out, log);
     std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
     kill(pid, SIGKILL);
     const int code = ExitCode(pid);
@@ -103,7 +105,7 @@ TEST(FaultE2E, KilledAtTwelveRandomPointsNothingFinishedIsLost) {
       "after each kill:%s\n",
       kKills, killed, ended_first, folders, counts.c_str());
   EXPECT_GE(killed, 9) << "too few kills landed inside a run to test anything";
-  const testing::RunResult last = RunTool("study " + study + " --quiet --out " + out);
+  const testing::RunResult last = RunTool("study " + study + " --replays 0 --quiet --out " + out);
   ASSERT_EQ(last.exit_code, 0) << last.output;
   ExpectFinishedAsWhole(out, metrics);
 }
@@ -142,8 +144,9 @@ TEST(FaultE2E, AFullDiskStopsTheStudyWithExitTwoAndTheRerunFinishesIt) {
   std::vector<Fill> fills;
   // Room for 4 times the finished store: its journal outgrows that part-way through.
   const std::string limited = dir.Path("limited");
-  const testing::RunResult cut = RunWithFileSizeLimit(
-      "study " + study + " --quiet --out " + limited, 4 * store_bytes, dir.Path("limited.log"));
+  const testing::RunResult cut =
+      RunWithFileSizeLimit("study " + study + " --replays 0 --quiet --out " + limited,
+                           4 * store_bytes, dir.Path("limited.log"));
   fills.push_back({"file size limit", limited, "the store cannot be written or read"});
   EXPECT_EQ(cut.exit_code, 2) << cut.output;
   // A file system that is full (a small tmpfs, where this machine lets us mount one).
@@ -154,7 +157,8 @@ TEST(FaultE2E, AFullDiskStopsTheStudyWithExitTwoAndTheRerunFinishesIt) {
       std::system(("mount -t tmpfs -o size=" + size + " tmpfs " + disk + " 2>/dev/null").c_str()) ==
       0;
   if (mounted) {
-    const testing::RunResult full = RunTool("study " + study + " --quiet --out " + disk + "/out");
+    const testing::RunResult full =
+        RunTool("study " + study + " --replays 0 --quiet --out " + disk + "/out");
     EXPECT_EQ(full.exit_code, 2) << full.output;
     EXPECT_NE(full.output.find("the disk is full"), std::string::npos) << full.output;
     fills.push_back({"full tmpfs", disk + "/out", "the disk is full"});
@@ -172,7 +176,7 @@ TEST(FaultE2E, AFullDiskStopsTheStudyWithExitTwoAndTheRerunFinishesIt) {
     const int kept = CompleteRuns(f.out + "/study.sqlite");
     EXPECT_GE(kept, 1) << "the space ran out before any evaluation finished";
     std::printf("%s: %d of 4 evaluations complete when the space ran out\n", f.name.c_str(), kept);
-    const testing::RunResult again = RunTool("study " + study + " --out " + f.out);
+    const testing::RunResult again = RunTool("study " + study + " --replays 0 --out " + f.out);
     ASSERT_EQ(again.exit_code, 0) << again.output;
     EXPECT_NE(again.output.find("(" + std::to_string(kept) + " already complete)"),
               std::string::npos)
@@ -202,7 +206,7 @@ TEST(FaultE2E, ATruncatedOrCorruptStoreOnResumeIsTheUsersError) {
     fs::create_directories(out);
     std::ofstream(out + "/study.sqlite", std::ios::binary) << bytes;
     for (const std::string& command :
-         {"study " + study + " --quiet --out " + out, "report " + out}) {
+         {"study " + study + " --replays 0 --quiet --out " + out, "report --replays 0 " + out}) {
       const testing::RunResult r = RunTool(command);
       EXPECT_EQ(r.exit_code, 2) << r.output;
       EXPECT_NE(r.output.find(out + "/study.sqlite: the store is damaged"), std::string::npos)

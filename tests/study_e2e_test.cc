@@ -23,7 +23,8 @@ using testing::StoredEpisodes;
 using testing::WaitForEpisodes;
 namespace fs = std::filesystem;
 
-// 2 grippers x 1 task x 2 seeds, 5 perturbed copies a run (the runs are what is checked).
+// 2 grippers x 1 task x 2 seeds, 5 perturbed copies a run, no replays in report.html (the
+// runs are what is checked; report_e2e_test.cc checks the page).
 std::string SmallStudy(const testing::TempDir& dir, int samples) {
   const std::string data = std::string(GE_SOURCE_DIR) + "/data";
   return dir.Write("small.yaml",
@@ -36,7 +37,8 @@ std::string SmallStudy(const testing::TempDir& dir, int samples) {
 TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
   const testing::TempDir dir;
   const std::string study = SmallStudy(dir, 60);
-  const testing::RunResult whole = RunTool("study " + study + " --out " + dir.Path("whole"));
+  const testing::RunResult whole =
+      RunTool("study " + study + " --replays 0 --out " + dir.Path("whole"));
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
   EXPECT_NE(whole.output.find("4 of 4 evaluations in the store"), std::string::npos);
   const std::string metrics = ReadFile(dir.Path("whole/metrics.csv"));
@@ -46,10 +48,12 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
   }
 
   // Two shards at once, one thread each, as on two cluster nodes.
-  const pid_t first = StartTool(
-      "study " + study + " --threads 1 --shard 1/2 --out " + dir.Path("s1"), dir.Path("s1.log"));
-  const pid_t second = StartTool(
-      "study " + study + " --threads 1 --shard 2/2 --out " + dir.Path("s2"), dir.Path("s2.log"));
+  const pid_t first =
+      StartTool("study " + study + " --replays 0 --threads 1 --shard 1/2 --out " + dir.Path("s1"),
+                dir.Path("s1.log"));
+  const pid_t second =
+      StartTool("study " + study + " --replays 0 --threads 1 --shard 2/2 --out " + dir.Path("s2"),
+                dir.Path("s2.log"));
   ASSERT_EQ(ExitCode(first), 0) << ReadFile(dir.Path("s1.log"));
   ASSERT_EQ(ExitCode(second), 0) << ReadFile(dir.Path("s2.log"));
   EXPECT_NE(ReadFile(dir.Path("s1.log")).find("2 of 4 evaluations in the store"),
@@ -61,8 +65,8 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
     const testing::ReadOnlyFiles frozen(
         {dir.Path("s1/study.sqlite"), dir.Path("s1"), dir.Path("s2/study.sqlite"), dir.Path("s2")});
     if (!frozen.ok()) std::printf("(the shards stay writable: this user ignores file modes)\n");
-    merged =
-        RunTool("merge " + dir.Path("s1") + " " + dir.Path("s2") + " --out " + dir.Path("merged"));
+    merged = RunTool("merge --replays 0 " + dir.Path("s1") + " " + dir.Path("s2") + " --out " +
+                     dir.Path("merged"));
   }
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
   EXPECT_EQ(ReadFile(dir.Path("s1/study.sqlite")), shard_bytes);
@@ -72,7 +76,8 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
 
   // Killed without warning once some episodes are stored, then run again.
   const std::string resumed = dir.Path("resumed");
-  const pid_t victim = StartTool("study " + study + " --out " + resumed, dir.Path("r.log"));
+  const pid_t victim =
+      StartTool("study " + study + " --replays 0 --out " + resumed, dir.Path("r.log"));
   ASSERT_TRUE(WaitForEpisodes(victim, resumed + "/study.sqlite", 60))
       << "the study ended before it could be killed";
   kill(victim, SIGKILL);
@@ -83,7 +88,7 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
             StoredEpisodes(dir.Path("whole/study.sqlite")))
       << "the kill landed after the last episode";
   EXPECT_FALSE(fs::exists(resumed + "/report.json"));
-  const testing::RunResult again = RunTool("study " + study + " --out " + resumed);
+  const testing::RunResult again = RunTool("study " + study + " --replays 0 --out " + resumed);
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(ReadFile(resumed + "/metrics.csv"), metrics);
 
@@ -91,14 +96,15 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
   fs::remove_all(resumed + "/plots");
   fs::remove(resumed + "/metrics.csv");
   fs::remove(resumed + "/report.json");
-  const testing::RunResult report = RunTool("report " + resumed);
+  const testing::RunResult report = RunTool("report --replays 0 " + resumed);
   ASSERT_EQ(report.exit_code, 0) << report.output;
   EXPECT_EQ(ReadFile(resumed + "/metrics.csv"), metrics);
   EXPECT_TRUE(fs::exists(resumed + "/plots/table_cylinders.png"));
   EXPECT_TRUE(fs::exists(resumed + "/report.json"));
 
   // A complete study run again redoes nothing.
-  const testing::RunResult done = RunTool("study " + study + " --quiet --out " + resumed);
+  const testing::RunResult done =
+      RunTool("study " + study + " --replays 0 --quiet --out " + resumed);
   ASSERT_EQ(done.exit_code, 0) << done.output;
   EXPECT_NE(done.output.find("4 evaluations (4 already complete)"), std::string::npos)
       << done.output;
@@ -107,8 +113,8 @@ TEST(StudyE2E, WholeShardedAndResumedGiveTheSameMetrics) {
 TEST(StudyE2E, SigtermStopsWithinASecondAndSaysHowToResume) {
   const testing::TempDir dir;
   const std::string store = dir.Path("out/study.sqlite");
-  const pid_t pid =
-      StartTool("study " + SmallStudy(dir, 200) + " --out " + dir.Path("out"), dir.Path("log"));
+  const pid_t pid = StartTool(
+      "study " + SmallStudy(dir, 200) + " --replays 0 --out " + dir.Path("out"), dir.Path("log"));
   ASSERT_TRUE(WaitForEpisodes(pid, store, 5));
   const auto sent = std::chrono::steady_clock::now();
   kill(pid, SIGTERM);
@@ -158,7 +164,7 @@ TEST(StudyE2E, BadStudiesExitTwoAndTouchNothing) {
     }
     const std::string study = dir.Write("bad.yaml", body);
     const testing::RunResult r =
-        RunTool("study " + study + " " + c.options + " --out " + dir.Path("out"));
+        RunTool("study " + study + " --replays 0 " + c.options + " --out " + dir.Path("out"));
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir.Path("out")));
@@ -166,14 +172,16 @@ TEST(StudyE2E, BadStudiesExitTwoAndTouchNothing) {
 
   // A store of another study is refused, and left as it was.
   const std::string small = SmallStudy(dir, 20);
-  const testing::RunResult first = RunTool("study " + small + " --quiet --out " + dir.Path("s"));
+  const testing::RunResult first =
+      RunTool("study " + small + " --replays 0 --quiet --out " + dir.Path("s"));
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const std::string bytes = ReadFile(dir.Path("s/study.sqlite"));
   const std::string report = ReadFile(dir.Path("s/report.json"));
   std::string text = ReadFile(small);
   text.replace(text.find("seeds: 2"), 8, "seeds: 3");
   const std::string more_seeds = dir.Write("more.yaml", text);
-  const testing::RunResult r = RunTool("study " + more_seeds + " --out " + dir.Path("s"));
+  const testing::RunResult r =
+      RunTool("study " + more_seeds + " --replays 0 --out " + dir.Path("s"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(dir.Path("s/study.sqlite") +
                           ": holds another study ('small'; differs in: seeds)"),

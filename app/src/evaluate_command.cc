@@ -32,6 +32,7 @@ struct EvaluateOptions : RunOptions {
   bool example_scan{false};
   bool example_recorded{false};
   std::string approach;  // "" : the task's planning.enabled
+  int replays{kDefaultReplaysPerVerdict};
 };
 
 struct Scored {
@@ -169,7 +170,7 @@ constexpr const char* kMetricsCsvCounts[] = {"filtered_samples", "filtered_targe
 // report.html: the summary, and each gripper's grasps in the scene it was evaluated in.
 void WriteHtml(const std::filesystem::path& dir, const TaskSpec& task,
                const std::vector<Scored>& scored, const pipeline::EvaluationOptions& options,
-               const store::Store& db) {
+               int replays_per_verdict, const store::Store& db) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   std::vector<ViewedRun> viewed;
   const TaskSpec simulated =
@@ -185,7 +186,8 @@ void WriteHtml(const std::filesystem::path& dir, const TaskSpec& task,
 
 void WriteReports(const std::filesystem::path& dir, const TaskSpec& task,
                   const std::vector<Scored>& scored, const nlohmann::ordered_json& settings,
-                  const pipeline::EvaluationOptions& options, const store::Store& db) {
+                  const pipeline::EvaluationOptions& options, int replays_per_verdict,
+                  const store::Store& db) {
   nlohmann::ordered_json reports = nlohmann::ordered_json::array();
   std::vector<RunRow> rows;
   for (const Scored& s : scored) {
@@ -195,7 +197,7 @@ void WriteReports(const std::filesystem::path& dir, const TaskSpec& task,
   WriteFileAtomically(dir / "metrics.csv",
                       RunsCsv(rows, {std::begin(kMetricsCsvCounts), std::end(kMetricsCsvCounts)}));
   WriteFileAtomically(dir / "runs.csv", RunsCsv(rows));
-  WriteHtml(dir, task, scored, options, db);
+  WriteHtml(dir, task, scored, options, replays_per_verdict, db);
   std::printf("-> %s\n", (dir / "report.html").c_str());
   // The report goes last: its presence says the run is complete.
   WriteFileAtomically(dir / "report.json",
@@ -260,7 +262,7 @@ void RunEvaluate(const EvaluateOptions& options) {
     scored.push_back({std::move(e), std::move(row), gripper, run});
   }
   PrintTable(task, scored, seed);
-  if (db) WriteReports(dir, task, scored, settings, eval, *db);
+  if (db) WriteReports(dir, task, scored, settings, eval, options.replays, *db);
 }
 
 }  // namespace
@@ -288,6 +290,7 @@ void AddEvaluateCommand(CLI::App* app) {
                   "unreachable; straight: every target along its own approach axis "
                   "(default: the task's planning.enabled, true unless set)")
       ->check(CLI::IsMember({"planned", "straight"}));
+  AddReplaysOption(cmd, &options->replays);
   cmd->callback([options] { RunEvaluate(*options); });
 }
 

@@ -129,7 +129,7 @@ Json GripperPartsJson(const GripperDesign& g) {
 }
 
 // One run's grasps, columns of equal length, and the replays of a few per verdict.
-Json ViewJson(const ViewedRun& v, const store::Store& db) {
+Json ViewJson(const ViewedRun& v, const store::Store& db, int replays_per_verdict) {
   std::map<std::int64_t, EpisodeRecord> episodes;
   for (const EpisodeRecord& e : db.ReadEpisodes(v.run)) episodes[e.grasp_id] = e;
   Json ids = Json::array(), poses = Json::array(), widths = Json::array(), verdicts = Json::array(),
@@ -151,12 +151,14 @@ Json ViewJson(const ViewedRun& v, const store::Store& db) {
     slip.push_back(simulated ? Figure(e.slip) : nullptr);
     interference.push_back(simulated ? Figure(e.interference) : nullptr);
     notes.push_back(e.note.empty() ? Json() : Json(e.note));
-    if (replayed[verdict]++ < kReplaysPerVerdict) to_replay.push_back(g.id);
+    if (replayed[verdict]++ < replays_per_verdict) to_replay.push_back(g.id);
   }
   Json replays = Json::array();
-  for (const pipeline::Replay& r :
-       pipeline::ReplayEpisodes(v.task, v.gripper, v.options, db, v.run, to_replay)) {
-    replays.push_back(ReplayJson(r, v.gripper));
+  if (!to_replay.empty()) {  // else no model to build
+    for (const pipeline::Replay& r :
+         pipeline::ReplayEpisodes(v.task, v.gripper, v.options, db, v.run, to_replay)) {
+      replays.push_back(ReplayJson(r, v.gripper));
+    }
   }
   return {{"gripper", v.gripper.name},
           {"seed", v.options.seed},
@@ -234,7 +236,8 @@ Json ReplayJson(const pipeline::Replay& r, const GripperDesign& g) {
           {"frames", frames}};
 }
 
-Json PageTask(const Json& summary, const std::vector<ViewedRun>& runs, const store::Store& db) {
+Json PageTask(const Json& summary, const std::vector<ViewedRun>& runs, const store::Store& db,
+              int replays_per_verdict) {
   Json grippers = Json::array();
   for (const Json& g : summary.at("grippers")) grippers.push_back(PageGripper(g));
   Json task = {{"name", summary.at("task")},
@@ -246,7 +249,7 @@ Json PageTask(const Json& summary, const std::vector<ViewedRun>& runs, const sto
   Json parts = Json::object(), views = Json::array();
   for (const ViewedRun& v : runs) {
     if (!parts.contains(v.gripper.name)) parts[v.gripper.name] = GripperPartsJson(v.gripper);
-    views.push_back(ViewJson(v, db));
+    views.push_back(ViewJson(v, db, replays_per_verdict));
   }
   task["gripper_parts"] = parts;
   task["views"] = views;

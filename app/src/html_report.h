@@ -24,14 +24,15 @@ struct ViewedRun {
   std::int64_t run{0};
 };
 
-/// Replays per verdict the page holds for each viewed run.
-inline constexpr int kReplaysPerVerdict = 2;
+/// Replays per verdict a page holds for each viewed run unless told otherwise (`--replays`).
+inline constexpr int kDefaultReplaysPerVerdict = 1;
 
 /// The page's object of one task: `summary` (a task object of report.json) with the scene
 /// of the first viewed run and a view per viewed run: its grasps, coloured by verdict, and
-/// the replays of up to kReplaysPerVerdict grasps per verdict.
+/// the replays of its first `replays_per_verdict` grasps of each verdict.
 nlohmann::ordered_json PageTask(const nlohmann::ordered_json& summary,
-                                const std::vector<ViewedRun>& runs, const store::Store& db);
+                                const std::vector<ViewedRun>& runs, const store::Store& db,
+                                int replays_per_verdict);
 
 /// The per-gripper summary of report.json's task object, for runs that are one seed each
 /// (evaluate): `rows` in gripper order.

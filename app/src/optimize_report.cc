@@ -174,13 +174,19 @@ void DrawConvergence(const Json& identity, const std::vector<Json>& candidates,
 // The page's summary of a search: the best design and the compared grippers as one task's
 // rows, their indices the means over the search's seeds.
 Json SearchPageTask(const Json& identity, const std::vector<std::pair<std::string, Json>>& rows) {
-  constexpr std::pair<const char*, const char*> kColumns[] = {
-      {"S", "success"},        {"C", "coverage"},       {"W", "wrench"},
-      {"W20", "wrench_top20"}, {"robustness", "robustness"}, {"alignment", "alignment"},
-      {"stress_index", "stress"}, {"volume_index", "volume"}, {"Q", "Q"}};
+  constexpr std::pair<const char*, const char*> kColumns[] = {{"S", "success"},
+                                                              {"C", "coverage"},
+                                                              {"W", "wrench"},
+                                                              {"W20", "wrench_top20"},
+                                                              {"robustness", "robustness"},
+                                                              {"alignment", "alignment"},
+                                                              {"stress_index", "stress"},
+                                                              {"volume_index", "volume"},
+                                                              {"Q", "Q"}};
   Json grippers = Json::array();
   for (const auto& [name, indices] : rows) {
-    Json g = {{"gripper", name}, {"seeds", identity.at("seeds").size()}, {"counts", Json::object()}};
+    Json g = {
+        {"gripper", name}, {"seeds", identity.at("seeds").size()}, {"counts", Json::object()}};
     for (const auto& [column, index] : kColumns) g[column] = indices.value(index, Json());
     grippers.push_back(g);
   }
@@ -217,7 +223,7 @@ void WriteSearchReports(const store::Store& db, const std::filesystem::path& dir
     DrawComparison(identity, rows, dir / "plots" / "compare.png");
   }
   WriteHtmlReport(dir, "gripper-eval optimize " + identity.at("task").get<std::string>(),
-                  "optimize", Json::array({PageTask(SearchPageTask(identity, rows), {}, db)}),
+                  "optimize", Json::array({PageTask(SearchPageTask(identity, rows), {}, db, 0)}),
                   Json::array());
   WriteFileAtomically(dir / "report.json", report.dump(2) + "\n");
 }

@@ -10,6 +10,7 @@
 #include "ge/pipeline/bin_pick.h"
 #include "ge/pipeline/run_json.h"
 #include "ge/scene_capture/scene_capture.h"
+#include "html_report.h"
 
 namespace ge::app {
 
@@ -46,6 +47,13 @@ void PrintTaskLocated(const TaskSpec& task) {
 }
 
 }  // namespace
+
+void AddReplaysOption(CLI::App* cmd, int* replays) {
+  cmd->add_option("--replays", *replays,
+                  "replays per verdict in each 3-D view of report.html (default " +
+                      std::to_string(kDefaultReplaysPerVerdict) + "; 0 for none)")
+      ->check(CLI::NonNegativeNumber);
+}
 
 TaskSpec RunOptions::LoadTask() const {
   TaskSpec t = scene::LoadSingleTask(task, DefaultCacheDir());

@@ -49,6 +49,9 @@ nlohmann::ordered_json SamplingSettingsJson(const RunOptions& options, const Tas
 /// The part and how its mesh was read.
 nlohmann::ordered_json ObjectJson(const ObjectModel& object);
 
+/// Adds --replays: report.html's replays per verdict in each 3-D view.
+void AddReplaysOption(CLI::App* cmd, int* replays);
+
 /// Parses --shard's "K/N" (1 <= K <= N); throws InputError naming the option and the value.
 pipeline::Shard ParseShard(const std::string& text);
 

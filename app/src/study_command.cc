@@ -31,6 +31,7 @@ struct StudyOptions {
   int threads{0};
   std::string shard{"1/1"};
   bool quiet{false};
+  int replays{kDefaultReplaysPerVerdict};
 };
 
 using Json = nlohmann::ordered_json;
@@ -87,13 +88,14 @@ std::map<std::string, std::vector<ViewedRun>> ViewedRuns(const store::Store& db,
 }
 
 // Writes the study's reports; `study`, when at hand, gives report.html's scenes.
-void Report(const store::Store& db, const fs::path& dir, const StudySpec* study = nullptr) {
+void Report(const store::Store& db, const fs::path& dir, int replays_per_verdict,
+            const StudySpec* study = nullptr) {
   const StudyReport report = WriteStudyReports(db, StorePath(dir), dir);
   PrintStudyTable(report);
   std::map<std::string, std::vector<ViewedRun>> viewed = ViewedRuns(db, study);
   Json tasks = Json::array();
   for (const Json& summary : report.json.at("tasks")) {
-    tasks.push_back(PageTask(summary, viewed[summary.at("task")], db));
+    tasks.push_back(PageTask(summary, viewed[summary.at("task")], db, replays_per_verdict));
   }
   WriteHtmlReport(dir, "gripper-eval study " + report.json.at("study").get<std::string>(), "study",
                   tasks, report.json.at("failed_tasks"));
@@ -147,12 +149,18 @@ void RunStudyCommand(const StudyOptions& options) {
               study.name.c_str(), shard.index, shard.count,
               static_cast<long long>(outcome.evaluations),
               static_cast<long long>(outcome.already_complete), run.threads);
-  Report(*db, dir, &study);
+  Report(*db, dir, options.replays, &study);
 }
 
 struct MergeOptions {
   std::vector<std::string> inputs;
   std::string out;
+  int replays{kDefaultReplaysPerVerdict};
+};
+
+struct ReportOptions {
+  std::string dir;
+  int replays{kDefaultReplaysPerVerdict};
 };
 
 void RunMerge(const MergeOptions& options) {
@@ -198,7 +206,7 @@ void RunMerge(const MergeOptions& options) {
     ++copied;
   }
   std::printf("merged %d evaluations from %zu stores\n", copied, options.inputs.size());
-  Report(*db, dir);
+  Report(*db, dir, options.replays);
 }
 
 }  // namespace
@@ -216,6 +224,7 @@ void AddStudyCommands(CLI::App* app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--shard", study->shard, "run shard K of N of the evaluations (K/N)");
   cmd->add_flag("--quiet", study->quiet, "no progress display");
+  AddReplaysOption(cmd, &study->replays);
   cmd->callback([study] { RunStudyCommand(*study); });
 
   auto merge = std::make_shared<MergeOptions>();
@@ -223,24 +232,26 @@ void AddStudyCommands(CLI::App* app) {
       "merge", "Merge the stores of a study's shards into one folder and write its reports");
   merge_cmd->add_option("dirs", merge->inputs, "shard output folders")->required();
   merge_cmd->add_option("--out", merge->out, "output folder")->required();
+  AddReplaysOption(merge_cmd, &merge->replays);
   merge_cmd->callback([merge] { RunMerge(*merge); });
 
-  auto report_dir = std::make_shared<std::string>();
+  auto report = std::make_shared<ReportOptions>();
   CLI::App* report_cmd = app->add_subcommand(
       "report",
       "Regenerate a study's or a design search's reports and plots from its store, and a "
       "study's report.html (its 3-D views load the runs' task and gripper files again: run it "
       "from the folder the study ran in)");
-  report_cmd->add_option("dir", *report_dir, "study output folder")->required();
-  report_cmd->callback([report_dir] {
+  report_cmd->add_option("dir", report->dir, "study output folder")->required();
+  AddReplaysOption(report_cmd, &report->replays);
+  report_cmd->callback([report] {
     const std::unique_ptr<store::Store> db =
-        store::Store::Open(StorePath(*report_dir), store::Store::Access::kReadOnly);
+        store::Store::Open(StorePath(report->dir), store::Store::Access::kReadOnly);
     if (HoldsSearch(*db)) {
-      WriteSearchReports(*db, *report_dir);
-      std::printf("-> %s\n", (fs::path(*report_dir) / "report.json").c_str());
+      WriteSearchReports(*db, report->dir);
+      std::printf("-> %s\n", (fs::path(report->dir) / "report.json").c_str());
       return;
     }
-    Report(*db, *report_dir);
+    Report(*db, report->dir, report->replays);
   });
 }
 
