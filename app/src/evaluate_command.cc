@@ -179,7 +179,8 @@ void WriteHtml(const std::filesystem::path& dir, const TaskSpec& task,
     rows.push_back(RunJson(s.row));
     viewed.push_back({simulated, s.gripper, options, s.run});
   }
-  const nlohmann::ordered_json page = PageTask(SingleRunTaskSummary(task.name, rows), viewed, db);
+  const nlohmann::ordered_json page =
+      PageTask(SingleRunTaskSummary(task.name, rows), viewed, db, replays_per_verdict);
   WriteHtmlReport(dir, "gripper-eval evaluate " + task.name, "evaluate",
                   nlohmann::ordered_json::array({page}), nlohmann::ordered_json::array());
 }
