@@ -108,6 +108,22 @@ class StoreTest : public ::testing::Test {
     std::filesystem::remove_all(dir_.string() + "_copy");
   }
 
+  // A store of one run with one episode, then taken back to an older layout by `sql`, run
+  // by SQLite itself; the test then opens it as that version's store.
+  void WriteOldStore(const std::string& sql) {
+    {
+      auto store = Store::Open(path_);
+      const std::int64_t run = store->BeginRun(kRun);
+      store->AppendEpisodes(run, {{4, Outcome::kSuccess, FailureReason::kNone, 0.1, 0, 0, {}}});
+    }
+    std::unique_ptr<sqlite3, decltype(&sqlite3_close)> db(nullptr, sqlite3_close);
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path_.c_str(), &raw), SQLITE_OK);
+    db.reset(raw);
+    ASSERT_EQ(sqlite3_exec(db.get(), sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db.get());
+  }
+
   std::filesystem::path dir_;
   std::string path_;
 };
@@ -342,26 +358,12 @@ TEST_F(StoreTest, PerturbedCopiesFollowTheEpisodesUntilTheRunFinishes) {
 // A store of schema version 3 (before end poses and perturbed copies) is upgraded in place
 // by the first writer and keeps its rows; read-only, it is refused with the way out.
 TEST_F(StoreTest, AVersionThreeStoreIsUpgradedByItsFirstWriter) {
-  {
-    auto store = Store::Open(path_);
-    const std::int64_t run = store->BeginRun(kRun);
-    store->AppendEpisodes(run, {{4, Outcome::kSuccess, FailureReason::kNone, 0.1, 0, 0, {}}});
+  std::string sql = "DROP TABLE perturbed;";
+  for (const char* c : {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y", "end_q_z",
+                        "note", "approach"}) {
+    sql += std::string("ALTER TABLE episodes DROP COLUMN ") + c + ";";
   }
-  {
-    // Back to version 3's layout, as SQLite itself would have it.
-    std::unique_ptr<sqlite3, decltype(&sqlite3_close)> db(nullptr, sqlite3_close);
-    sqlite3* raw = nullptr;
-    ASSERT_EQ(sqlite3_open(path_.c_str(), &raw), SQLITE_OK);
-    db.reset(raw);
-    std::string sql = "DROP TABLE perturbed;";
-    for (const char* c : {"end_t_x", "end_t_y", "end_t_z", "end_q_w", "end_q_x", "end_q_y",
-                          "end_q_z", "note", "approach"}) {
-      sql += std::string("ALTER TABLE episodes DROP COLUMN ") + c + ";";
-    }
-    sql += "PRAGMA user_version = 3;";
-    ASSERT_EQ(sqlite3_exec(db.get(), sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
-        << sqlite3_errmsg(db.get());
-  }
+  WriteOldStore(sql + "PRAGMA user_version = 3;");
   EXPECT_THAT(
       [&] { Store::Open(path_, Store::Access::kReadOnly); },
       ThrowsMessage<InputError>(HasSubstr("store schema version 3: a command that writes")));
@@ -377,26 +379,13 @@ TEST_F(StoreTest, AVersionThreeStoreIsUpgradedByItsFirstWriter) {
 }
 
 TEST_F(StoreTest, AVersionFourStoreGainsNotesAndApproachesFromItsFirstWriter) {
-  {
-    auto store = Store::Open(path_);
-    const std::int64_t run = store->BeginRun(kRun);
-    store->AppendEpisodes(run, {{4, Outcome::kSuccess, FailureReason::kNone, 0.1, 0, 0, {}}});
-  }
-  {
-    std::unique_ptr<sqlite3, decltype(&sqlite3_close)> db(nullptr, sqlite3_close);
-    sqlite3* raw = nullptr;
-    ASSERT_EQ(sqlite3_open(path_.c_str(), &raw), SQLITE_OK);
-    db.reset(raw);
-    std::string sql;
-    for (const char* table : {"episodes", "perturbed"}) {
-      for (const char* c : {"note", "approach"}) {
-        sql += std::string("ALTER TABLE ") + table + " DROP COLUMN " + c + ";";
-      }
+  std::string sql;
+  for (const char* table : {"episodes", "perturbed"}) {
+    for (const char* c : {"note", "approach"}) {
+      sql += std::string("ALTER TABLE ") + table + " DROP COLUMN " + c + ";";
     }
-    sql += "PRAGMA user_version = 4;";
-    ASSERT_EQ(sqlite3_exec(db.get(), sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
-        << sqlite3_errmsg(db.get());
   }
+  WriteOldStore(sql + "PRAGMA user_version = 4;");
   EXPECT_THAT(
       [&] { Store::Open(path_, Store::Access::kReadOnly); },
       ThrowsMessage<InputError>(HasSubstr("store schema version 4: a command that writes")));
