@@ -19,7 +19,8 @@ using Json = nlohmann::ordered_json;
 std::string IdentityDigest(const store::Store& db, const char* list, const std::string& name) {
   const std::optional<std::string> held = db.Meta("study");
   if (!held) return "";
-  for (const Json& entry : Json::parse(*held).at(list)) {
+  const Json identity = Json::parse(*held);  // a loop over a temporary's member would dangle
+  for (const Json& entry : identity.at(list)) {
     if (entry.at("name") == name) return entry.at("file_digest");
   }
   return "";
