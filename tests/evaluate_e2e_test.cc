@@ -48,6 +48,10 @@ TEST(EvaluateExample, PrintsTheTableAndClumsyLosesToFlat) {
   ASSERT_EQ(rows.size(), 7u);
   const int kSuccess = 9;  // column of the success count
   EXPECT_LT(std::stoi(rows.at("g_clumsy")[kSuccess]), std::stoi(rows.at("c_flat")[kSuccess]));
+  // The page's replays, one per verdict and jaw, each reproduces its stored verdict.
+  const std::string page = ReadFile(dir.Path("ex/report.html"));
+  EXPECT_NE(page.find("\"matches\":true"), std::string::npos);
+  EXPECT_EQ(page.find("\"matches\":false"), std::string::npos);
   const nlohmann::json report = nlohmann::json::parse(ReadFile(dir.Path("ex/report.json")));
   ASSERT_EQ(report.size(), 7u);
   std::map<std::string, nlohmann::json> by_gripper;
@@ -92,7 +96,7 @@ TEST(EvaluateBelt, RotorCapSameForOneTwoAndFourWorkers) {
   testing::TempDir dir;
   const std::string args =
       "evaluate --task data/tasks/belt_rotorcap.yaml --gripper data/grippers/a_standard.yaml "
-      "--samples 150 --out ";
+      "--samples 150 --replays 0 --out ";  // the runs are compared, not the pages
   for (const char* workers : {"1", "2", "4"}) {
     std::string out;
     ASSERT_EQ(RunCli(args + dir.Path(workers) + " --threads " + workers, &out), 0) << out;
@@ -139,7 +143,7 @@ TEST(EvaluateKilled, RerunReplacesTheLeftoversAndAFinishedFolderIsRefused) {
   testing::TempDir dir;
   const std::string args =
       "evaluate --task data/tasks/table_cylinders.yaml --gripper data/grippers/a_standard.yaml "
-      "--samples 200 --out ";
+      "--samples 200 --replays 0 --out ";  // the runs are checked, not the page
   std::string out;
   ASSERT_EQ(RunCli(args + dir.Path("whole") + " --threads 2", &out), 0) << out;
   const std::int64_t episodes = testing::StoredEpisodes(dir.Path("whole/study.sqlite"));

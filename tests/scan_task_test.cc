@@ -59,9 +59,10 @@ TEST(ScanTask, AJawInTheScannedMugIsRejectedAndFreeSpaceAboveTheTableIsNot) {
 // N = 100 gives 86 episodes: enough to see the run complete on the map, at half the time.
 TEST(ScanTask, EvaluateCompletesAndTheReportNamesTheMap) {
   testing::TempDir dir;
-  const testing::RunResult r = testing::RunTool(
-      std::string("evaluate --task ") + kTask +
-      " --gripper data/grippers/a_standard.yaml --samples 100 --out " + dir.Path("scan"));
+  const testing::RunResult r =
+      testing::RunTool(std::string("evaluate --task ") + kTask +
+                       " --gripper data/grippers/a_standard.yaml --samples 100 --replays 0 --out " +
+                       dir.Path("scan"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("scanned map"), std::string::npos) << r.output;
   const nlohmann::json report =
@@ -78,7 +79,7 @@ TEST(ScanTask, EvaluateCompletesAndTheReportNamesTheMap) {
 TEST(ScanTask, BuiltInScanExampleScoresTheSevenGrippersOnAGeneratedPart) {
   testing::TempDir dir;
   const testing::RunResult r =
-      testing::RunTool("evaluate --example-scan --samples 30 --out " + dir.Path("ex"));
+      testing::RunTool("evaluate --example-scan --samples 30 --replays 0 --out " + dir.Path("ex"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("scan_table_cylinder"), std::string::npos) << r.output;
   const nlohmann::json report =
