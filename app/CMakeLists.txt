@@ -49,7 +49,7 @@ target_compile_definitions(gripper-eval PRIVATE GE_VERSION="${PROJECT_VERSION}")
 set_target_properties(gripper-eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 ge_add_test(ge_app_test test/plots_test.cc test/progress_test.cc test/run_options_test.cc
-  test/run_report_test.cc test/study_report_test.cc)
+  test/run_report_test.cc test/study_report_test.cc test/html_report_test.cc)
 if(GE_BUILD_TESTS)
   target_link_libraries(ge_app_test PRIVATE ge_app opencv_core opencv_imgproc opencv_imgcodecs)
   target_include_directories(ge_app_test PRIVATE ${PROJECT_SOURCE_DIR}/core/test)
