@@ -87,6 +87,13 @@ Head DecodeHead(std::string_view bytes, EpisodeRecord* episode) {
   return head;
 }
 
+// The task's approach planner; none when every target goes straight along its axis.
+std::optional<planning::ApproachPlanner> MakePlanner(const TaskSpec& task,
+                                                     const GripperDesign& gripper) {
+  if (!task.planning.enabled) return std::nullopt;
+  return std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, task.planning);
+}
+
 // What a worker sends back for one target: its cost, and its episode unless resumed.
 struct TargetResult {
   struct Head {
@@ -380,10 +387,7 @@ std::vector<Replay> ReplayEpisodes(const TaskSpec& task, const GripperDesign& gr
   std::map<std::int64_t, EpisodeRecord> stored;
   for (const EpisodeRecord& e : store.ReadEpisodes(run)) stored[e.grasp_id] = e;
   const sim::SimModel model(task, gripper, options.cache_dir);
-  const std::optional<planning::ApproachPlanner> planner =
-      task.planning.enabled
-          ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, task.planning)
-          : std::nullopt;
+  const std::optional<planning::ApproachPlanner> planner = MakePlanner(task, gripper);
   const EpisodeRunner runner{task, options, model, planner ? &*planner : nullptr};
   std::unique_ptr<sim::SimWorkspace> workspace;
   std::vector<Replay> replays;
@@ -442,10 +446,7 @@ Evaluation Evaluate(const TaskSpec& given, const GripperDesign& gripper,
     options.progress->episodes_total = n;
   }
 
-  const std::optional<planning::ApproachPlanner> planner =
-      task.planning.enabled
-          ? std::optional<planning::ApproachPlanner>(std::in_place, task, gripper, task.planning)
-          : std::nullopt;
+  const std::optional<planning::ApproachPlanner> planner = MakePlanner(task, gripper);
   const EpisodeRunner runner{task, options, model, planner ? &*planner : nullptr};
   const std::vector<TargetCost> costs = RunTargets(runner, targets, options, store, run, &episodes);
   for (const TargetCost& cost : costs) e.simulated_steps += cost.steps;
