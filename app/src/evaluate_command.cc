@@ -173,8 +173,7 @@ void WriteHtml(const std::filesystem::path& dir, const TaskSpec& task,
                int replays_per_verdict, const store::Store& db) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   std::vector<ViewedRun> viewed;
-  const TaskSpec simulated =
-      task.bin ? pipeline::PickFromBin(task, options.seed, 0, options.cache_dir, nullptr) : task;
+  const TaskSpec simulated = pipeline::SimulatedTask(task, options.seed, 0, options.cache_dir);
   for (const Scored& s : scored) {
     rows.push_back(RunJson(s.row));
     viewed.push_back({simulated, s.gripper, options, s.run});

@@ -116,8 +116,7 @@ void RunScene(const SceneOptions& options) {
   const TaskSpec loaded = options.run.LoadTask();
   const std::uint64_t seed = options.run.Seed(loaded);
   std::string title = loaded.name;
-  const TaskSpec task =
-      loaded.bin ? pipeline::PickFromBin(loaded, seed, 0, DefaultCacheDir(), nullptr) : loaded;
+  const TaskSpec task = pipeline::SimulatedTask(loaded, seed, 0, DefaultCacheDir());
   if (loaded.bin) title += ", fill " + std::to_string(seed);
   const SceneMesh scene = BuildSceneMesh(task);
   const collision::RayCaster caster(scene.mesh);

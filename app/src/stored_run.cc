@@ -73,8 +73,7 @@ ViewedRun LoadStoredRun(const store::Store& db, const store::RunRecord& record) 
   v.options.bin_part = bin_part;
   v.options.cache_dir = DefaultCacheDir();
   v.options.threads = HardwareThreads();
-  v.task = task.bin ? pipeline::PickFromBin(task, info.seed, bin_part, v.options.cache_dir, nullptr)
-                    : std::move(task);
+  v.task = pipeline::SimulatedTask(task, info.seed, bin_part, v.options.cache_dir);
   v.gripper = LoadGripperFile(gripper_file);
   v.run = record.id;
   return v;

@@ -62,10 +62,8 @@ std::map<std::string, std::vector<ViewedRun>> ViewedRuns(const store::Store& db,
       v.options.bin_part = item.bin_part;
       v.options.cache_dir = DefaultCacheDir();
       v.options.threads = HardwareThreads();
-      const TaskSpec& task = study->tasks[item.task];
-      v.task = task.bin ? pipeline::PickFromBin(task, item.seed, item.bin_part, v.options.cache_dir,
-                                                nullptr)
-                        : task;
+      v.task = pipeline::SimulatedTask(study->tasks[item.task], item.seed, item.bin_part,
+                                       v.options.cache_dir);
       v.gripper = study->grippers[item.gripper];
       v.run = record->id;
       viewed[info.task_file].push_back(std::move(v));

@@ -64,6 +64,11 @@ TaskSpec PickFromBin(const TaskSpec& task, std::uint64_t fill_seed, int rank,
   return out;
 }
 
+TaskSpec SimulatedTask(const TaskSpec& task, std::uint64_t fill_seed, int rank,
+                       const std::string& cache_dir) {
+  return task.bin ? PickFromBin(task, fill_seed, rank, cache_dir, nullptr) : task;
+}
+
 double VisibleShare(const TaskSpec& task) {
   TriangleMesh others;
   for (const Neighbour& n : task.neighbours) others.Append(n.object.mesh, n.X_WN);

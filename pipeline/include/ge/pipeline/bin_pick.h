@@ -48,6 +48,11 @@ int BinTargets(const TaskSpec& task);
 TaskSpec PickFromBin(const TaskSpec& task, std::uint64_t fill_seed, int rank,
                      const std::string& cache_dir, BinPick* pick);
 
+/// The task as an evaluation simulates it: for a bin, PickFromBin's with fill `fill_seed` and
+/// the part at `rank`; any other task as it is.
+TaskSpec SimulatedTask(const TaskSpec& task, std::uint64_t fill_seed, int rank,
+                       const std::string& cache_dir);
+
 /// Of the part's surface that faces the approach (its triangles whose outward normal points
 /// against task.approach.direction), the share, by area, seen from the approach: rays from
 /// it back against the direction meet no neighbour and no fixed box or mesh (planes are
